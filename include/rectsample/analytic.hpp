@@ -1,0 +1,85 @@
+// rectsample/analytic.hpp - exact ground truth: solid angle and irradiance of a rectangle.
+//
+// solid_angle: Van Oosterom & Strackee 1983 (IEEE TBME 30(2)), eq. 8, on two triangles.
+// projected_solid_angle: Lambert's polygon formula (Arvo 1995 thesis, eq. 3.11), with the
+// light clipped against the receiver's horizon. Templated on the scalar: use long double
+// for references. Scalar types only (these are not hot paths).
+#pragma once
+
+#include "rect.hpp"
+
+#include <array>
+
+namespace rectsample {
+
+namespace detail {
+/// Van Oosterom-Strackee: solid angle of the triangle (a, b, c) seen from the origin,
+/// given the triple product a.(b x c) computed accurately by the caller.
+template <class T>
+T vos_triangle(const vec3<T>& a, const vec3<T>& b, const vec3<T>& c, T triple) {
+    const T la = length(a), lb = length(b), lc = length(c);
+    const T den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+    return T(2) * std::atan2(std::abs(triple), den);
+}
+}  // namespace detail
+
+/// Solid angle [sr] subtended by the light at p; 0 where p cannot see its emitting side.
+template <class T>
+T solid_angle(const rect<T>& light, const vec3<T>& p) {
+    const local_frame<T> f = make_local_frame(light, p);
+    if (!f.valid) return T(0);
+    // corners relative to p in the light's frame (x, y, -h): the triple products are exactly h*lx*ly
+    const vec3<T> c0{f.x0, f.y0, -f.h}, c1{f.x1, f.y0, -f.h}, c2{f.x1, f.y1, -f.h}, c3{f.x0, f.y1, -f.h};
+    const T triple = f.h * light.lx * light.ly;
+    return detail::vos_triangle(c0, c1, c2, triple) + detail::vos_triangle(c0, c2, c3, triple);
+}
+
+/// Integral over the light's solid angle of max(0, dot(w, normal)) [sr]: the unoccluded
+/// irradiance at p with receiver normal `normal` per unit radiance (E = L * this), and pi
+/// times the point-to-area form factor. The light is clipped against the receiver's horizon.
+template <class T>
+T projected_solid_angle(const rect<T>& light, const vec3<T>& p, const vec3<T>& normal) {
+    const local_frame<T> f = make_local_frame(light, p);
+    if (!f.valid || !(length(normal) > T(0))) return T(0);
+    const vec3<T> nw = normalize(normal);
+    // receiver normal in the light's frame (ux, uy, nf); corners relative to p in that frame
+    const vec3<T> m{dot(nw, light.ux), dot(nw, light.uy), dot(nw, f.nf)};
+    std::array<vec3<T>, 4> v{{{f.x0, f.y0, -f.h}, {f.x1, f.y0, -f.h}, {f.x1, f.y1, -f.h}, {f.x0, f.y1, -f.h}}};
+    // Sutherland-Hodgman against the horizon dot(w, m) >= 0
+    std::array<vec3<T>, 8> q{};
+    int nq = 0;
+    for (int i = 0; i < 4; ++i) {
+        const vec3<T>& a = v[static_cast<std::size_t>(i)];
+        const vec3<T>& b = v[static_cast<std::size_t>((i + 1) & 3)];
+        const T da = dot(a, m), db = dot(b, m);
+        if (da >= T(0)) q[static_cast<std::size_t>(nq++)] = a;
+        if ((da >= T(0)) != (db >= T(0))) {
+            const T t = da / (da - db);
+            q[static_cast<std::size_t>(nq++)] = a + (b - a) * t;
+        }
+    }
+    if (nq < 3) return T(0);
+    T sum = T(0);
+    for (int i = 0; i < nq; ++i) {
+        const vec3<T>& a = q[static_cast<std::size_t>(i)];
+        const vec3<T>& b = q[static_cast<std::size_t>((i + 1) % nq)];
+        const vec3<T> g = cross(a, b - a);  // = a x b, from the edge to avoid cancellation
+        const T lg = length(g);
+        if (!(lg > T(0))) continue;
+        const T theta = std::atan2(lg, dot(a, b));
+        sum += theta * dot(g, m) / lg;
+    }
+    // corners run counter-clockwise about nf, so seen from p (below, along -nf) the sum is negative
+    return std::abs(sum) * T(0.5);
+}
+
+/// Integral over the light's solid angle of the cosine at the light, cos theta' [sr]
+/// (the projected solid angle onto a plane parallel to the light).
+template <class T>
+T cosine_weighted_solid_angle(const rect<T>& light, const vec3<T>& p) {
+    const local_frame<T> f = make_local_frame(light, p);
+    if (!f.valid) return T(0);
+    return projected_solid_angle(light, p, -f.nf);
+}
+
+}  // namespace rectsample

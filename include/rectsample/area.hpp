@@ -1,0 +1,98 @@
+// rectsample/area.hpp - uniform area sampling: the baseline every method is measured against.
+//
+// Setup: the shading point in the light's frame (rect.hpp). Sample: a uniform point on
+// the rectangle, pdf converted to solid angle, p_w = d^2 / (cos theta' * A) (pbrt-v4 4ed
+// sec. 4.5.3, eq. 4.13). pdf(direction): ray/plane intersection. invert: the hit's uv.
+#pragma once
+
+#include "light_sample.hpp"
+#include "rect.hpp"
+
+namespace rectsample {
+
+namespace detail {
+/// The light seen from a shading point: the frame all samplers share.
+template <class T>
+struct rect_view {
+    vec3<T> s, ux, uy;  ///< the light's corner and unit edges
+    vec3<T> p;          ///< shading point
+    local_frame<T> f;   ///< p in the light's frame (foot-relative extents, height, facing normal)
+    T lx, ly;
+
+    rect_view(const rect<T>& light, const vec3<T>& point)
+        : s(light.s), ux(light.ux), uy(light.uy), p(point), f(make_local_frame(light, point)), lx(light.lx),
+          ly(light.ly) {}
+
+    /// A point on the light, given both by its corner-relative (a, b) and foot-relative (x, y)
+    /// coordinates -> world point, unit direction, distance. Computing the direction from
+    /// (x, y, -h) rather than (point - p) keeps full precision at grazing incidence.
+    void geometry(const T& a, const T& b, const T& x, const T& y, vec3<T>& point, vec3<T>& wi, T& dist) const {
+        point = s + ux * a + uy * b;
+        const T d2 = x * x + y * y + f.h * f.h;
+        dist = sqrt(d2);
+        const T inv = lit<T>(1) / dist;
+        wi = (ux * x + uy * y - f.nf * f.h) * inv;
+    }
+
+    /// Intersect the ray p + t wi with the light's plane.
+    plane_hit<T> hit(const vec3<T>& wi) const {
+        plane_hit<T> r;
+        r.cos_light = -dot(wi, f.nf);
+        const mask_t<T> front = r.cos_light > lit<T>(0) && f.valid;
+        r.t = f.h / select<T>(front, r.cos_light, lit<T>(1));
+        const T x = r.t * dot(wi, ux), y = r.t * dot(wi, uy);
+        r.a = x - f.x0;
+        r.b = y - f.y0;
+        r.inside = front && r.a >= lit<T>(0) && r.a <= lx && r.b >= lit<T>(0) && r.b <= ly && isfinite(r.t);
+        return r;
+    }
+};
+}  // namespace detail
+
+template <class T>
+class area_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+
+    /// Per-shading-point setup (cheap: the light's frame and the height of p).
+    area_sampler(const rect<T>& light, const vec3<T>& p) : v_(light, p), inv_area_(lit<T>(1) / (light.lx * light.ly)) {}
+
+    /// False where no direction can reach the light (p behind a one-sided light, on its plane, bad input).
+    mask valid() const { return v_.f.valid; }
+
+    /// Uniform point on the light; pdf with respect to solid angle: d^3 / (h * A) = d^2 / (cos theta' * A).
+    light_sample<T> sample(const vec2<T>& u) const {
+        light_sample<T> r;
+        const T a = u.x * v_.lx, b = u.y * v_.ly;
+        v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
+        r.pdf = r.distance * r.distance * r.distance * inv_area_ / v_.f.h;
+        r.uv = u;
+        r.valid = v_.f.valid;
+        return detail::sanitize(r);
+    }
+
+    /// Density of direction wi with respect to solid angle at p (0 if wi misses the light).
+    T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = v_.hit(wi);
+        const T pdf = h.t * h.t * inv_area_ / h.cos_light;
+        return select<T>(h.inside && isfinite(pdf), pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi.
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = v_.hit(wi);
+        light_inverse<T> r;
+        const T top = lit<T>(one_minus_epsilon<T>());
+        r.u = {clamp(h.a / v_.lx, lit<T>(0), top), clamp(h.b / v_.ly, lit<T>(0), top)};
+        r.valid = h.inside;
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
+private:
+    detail::rect_view<T> v_;
+    T inv_area_;
+};
+
+}  // namespace rectsample

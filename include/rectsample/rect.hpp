@@ -1,0 +1,213 @@
+// rectsample/rect.hpp - the rectangular light: corner + two perpendicular edges.
+//
+// A rect<T> is the *definition* of the light: the set
+//   { s + a*ux + b*uy : 0 <= a <= lx, 0 <= b <= ly }
+// with the stored orthonormal frame (ux, uy, n). One-sided lights emit on the +n side.
+// Builders validate their input and say why they refuse it; samplers built on an
+// invalid (zero) rect return invalid samples with pdf 0.
+#pragma once
+
+#include "vec.hpp"
+
+#include <cstdint>
+
+namespace rectsample {
+
+enum class sidedness : std::uint8_t { one_sided, two_sided };
+
+enum class rect_status : std::uint8_t { ok, not_finite, degenerate, not_rectangular, not_planar };
+
+inline const char* to_string(rect_status s) {
+    switch (s) {
+        case rect_status::ok: return "ok";
+        case rect_status::not_finite: return "rectangle has a NaN or infinite coordinate";
+        case rect_status::degenerate: return "rectangle has (numerically) zero area";
+        case rect_status::not_rectangular: return "edges are not perpendicular within the tolerance";
+        case rect_status::not_planar: return "corners are not coplanar within the tolerance";
+    }
+    return "unknown";
+}
+
+template <class T>
+struct rect {
+    using scalar = T;
+    vec3<T> s;       ///< corner
+    vec3<T> ux, uy;  ///< unit edge directions (exactly orthogonal frame with n)
+    vec3<T> n;       ///< unit normal, cross(ux, uy); emits along +n when one-sided
+    T lx{}, ly{};    ///< edge lengths
+    bool two_sided = false;
+
+    T area() const { return lx * ly; }
+    vec3<T> edge_x() const { return ux * lx; }
+    vec3<T> edge_y() const { return uy * ly; }
+    vec3<T> center() const { return s + ux * (lx * lit<T>(0.5)) + uy * (ly * lit<T>(0.5)); }
+    /// Point at rectangle parameters (a/lx, b/ly) = uv in [0,1]^2.
+    vec3<T> point(const vec2<T>& uv) const { return s + ux * (uv.x * lx) + uy * (uv.y * ly); }
+    /// Corner i in counter-clockwise order about n: s, s+ex, s+ex+ey, s+ey.
+    vec3<T> corner(int i) const {
+        switch (i & 3) {
+            case 0: return s;
+            case 1: return s + edge_x();
+            case 2: return s + edge_x() + edge_y();
+            default: return s + edge_y();
+        }
+    }
+};
+
+/// Result of a validating builder: `ok()` or a `message()` saying why not.
+template <class T>
+struct rect_result {
+    rect<T> value{};
+    rect_status status = rect_status::degenerate;
+    bool ok() const { return status == rect_status::ok; }
+    explicit operator bool() const { return ok(); }
+    const char* message() const { return to_string(status); }
+};
+
+namespace detail {
+template <class T> bool finite3(const vec3<T>& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+}  // namespace detail
+
+/// From a corner and two edge vectors. `tolerance` bounds |cos| of the angle between the edges.
+/// The frame is computed in the wide type (double for float) so that n is as exact as T allows.
+template <class T>
+rect_result<T> make_rect(const vec3<T>& corner, const vec3<T>& edge_x, const vec3<T>& edge_y,
+                         sidedness sides = sidedness::one_sided, T tolerance = T(1e-4)) {
+    using W = wide_t<T>;
+    rect_result<T> r;
+    if (!detail::finite3(corner) || !detail::finite3(edge_x) || !detail::finite3(edge_y) || !std::isfinite(tolerance)) {
+        r.status = rect_status::not_finite;
+        return r;
+    }
+    const vec3<W> ex = vec_cast<W>(edge_x), ey = vec_cast<W>(edge_y);
+    const W lx = length(ex), ly = length(ey);
+    const W tiny = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
+    if (!(lx > tiny) || !(ly > tiny) || !std::isfinite(lx * ly) || !(static_cast<T>(lx * ly) > T(0))) {
+        r.status = rect_status::degenerate;
+        return r;
+    }
+    const vec3<W> ux = ex / lx;
+    const vec3<W> uy0 = ey / ly;
+    if (!(std::abs(dot(ux, uy0)) <= W(tolerance))) {
+        r.status = rect_status::not_rectangular;
+        return r;
+    }
+    const vec3<W> n = normalize(cross(ux, uy0));
+    const vec3<W> uy = cross(n, ux);  // exactly orthogonal frame
+    r.value.s = corner;
+    r.value.ux = vec_cast<T>(ux);
+    r.value.uy = vec_cast<T>(uy);
+    r.value.n = vec_cast<T>(n);
+    r.value.lx = static_cast<T>(lx);
+    r.value.ly = static_cast<T>(dot(ey, uy));
+    r.value.two_sided = sides == sidedness::two_sided;
+    r.status = rect_status::ok;
+    return r;
+}
+
+/// From a centre, two in-plane axis directions (need not be unit) and half-sizes along them.
+template <class T>
+rect_result<T> make_rect_centered(const vec3<T>& center, const vec3<T>& axis_x, const vec3<T>& axis_y, T half_x,
+                                  T half_y, sidedness sides = sidedness::one_sided, T tolerance = T(1e-4)) {
+    using W = wide_t<T>;
+    const vec3<W> ax = vec_cast<W>(axis_x), ay = vec_cast<W>(axis_y);
+    const W la = length(ax), lb = length(ay);
+    if (!(la > W(0)) || !(lb > W(0)) || !std::isfinite(la) || !std::isfinite(lb)) {
+        rect_result<T> r;
+        r.status = detail::finite3(axis_x) && detail::finite3(axis_y) ? rect_status::degenerate : rect_status::not_finite;
+        return r;
+    }
+    const vec3<W> ex = ax * (W(2) * W(half_x) / la), ey = ay * (W(2) * W(half_y) / lb);
+    const vec3<W> s = vec_cast<W>(center) - ex * W(0.5) - ey * W(0.5);
+    return make_rect(vec_cast<T>(s), vec_cast<T>(ex), vec_cast<T>(ey), sides, tolerance);
+}
+
+/// From four corners in order around the rectangle (either winding; the normal follows
+/// the right-hand rule on p0 -> p1 -> p2). Refuses corners that are not planar and
+/// rectangular within `tolerance` (relative to the edge lengths).
+template <class T>
+rect_result<T> make_rect_from_corners(const vec3<T>& p0, const vec3<T>& p1, const vec3<T>& p2, const vec3<T>& p3,
+                                      sidedness sides = sidedness::one_sided, T tolerance = T(1e-4)) {
+    using W = wide_t<T>;
+    rect_result<T> r;
+    if (!detail::finite3(p0) || !detail::finite3(p1) || !detail::finite3(p2) || !detail::finite3(p3)) {
+        r.status = rect_status::not_finite;
+        return r;
+    }
+    const vec3<W> q0 = vec_cast<W>(p0), q1 = vec_cast<W>(p1), q2 = vec_cast<W>(p2), q3 = vec_cast<W>(p3);
+    const vec3<W> ex = q1 - q0, ey = q3 - q0;
+    const W lx = length(ex), ly = length(ey);
+    if (!(lx > W(0)) || !(ly > W(0))) {
+        r.status = rect_status::degenerate;
+        return r;
+    }
+    const W size = lx > ly ? lx : ly;
+    // the fourth corner must close the parallelogram, in the plane
+    const vec3<W> miss = q2 - (q0 + ex + ey);
+    const vec3<W> n = normalize(cross(ex, ey));
+    if (!(std::abs(dot(miss, n)) <= W(tolerance) * size)) {
+        r.status = rect_status::not_planar;
+        return r;
+    }
+    if (!(length(miss) <= W(tolerance) * size)) {
+        r.status = rect_status::not_rectangular;
+        return r;
+    }
+    return make_rect(p0, vec_cast<T>(ex), vec_cast<T>(ey), sides, tolerance);
+}
+
+/// The same light in another scalar type (e.g. long double for references, or a packet
+/// type whose lanes all see this light). Copies the stored frame; nothing is recomputed.
+template <class U, class T>
+rect<U> rect_cast(const rect<T>& r) {
+    rect<U> o;
+    auto c = [](const vec3<T>& v) { return vec3<U>{U(v.x), U(v.y), U(v.z)}; };
+    o.s = c(r.s);
+    o.ux = c(r.ux);
+    o.uy = c(r.uy);
+    o.n = c(r.n);
+    o.lx = U(r.lx);
+    o.ly = U(r.ly);
+    o.two_sided = r.two_sided;
+    return o;
+}
+
+// ---------------------------------------------------------------------------
+/// The shading point seen in the light's frame: what every sampler's setup starts from.
+/// Computed in the wide type (double when T is float) so that the height above the
+/// plane keeps full relative precision even when the point is at grazing incidence:
+/// this is the main defence against the glancing-angle failures of the peers.
+template <class T>
+struct local_frame {
+    T x0, x1;         ///< horizontal extent of the light relative to the foot of p: [x0, x1] = [-a_p, lx - a_p]
+    T y0, y1;         ///< vertical extent [-b_p, ly - b_p]
+    T h;              ///< height of p above the emitting side (> 0 where valid)
+    vec3<T> nf;       ///< light normal on p's side (n, or -n behind a two-sided light)
+    mask_t<T> valid;  ///< p strictly on an emitting side, inputs finite, rectangle non-degenerate
+};
+
+template <class T>
+local_frame<T> make_local_frame(const rect<T>& light, const vec3<T>& p) {
+    using VT = value_traits<T>;
+    using W = wide_t<T>;
+    auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };
+    const vec3<W> d = w(p) - w(light.s);
+    const W a = dot(d, w(light.ux)), b = dot(d, w(light.uy)), hw = dot(d, w(light.n));
+    const W lxw = VT::widen(light.lx), lyw = VT::widen(light.ly);
+    local_frame<T> f;
+    f.x0 = VT::narrow(-a);
+    f.x1 = VT::narrow(lxw - a);
+    f.y0 = VT::narrow(-b);
+    f.y1 = VT::narrow(lyw - b);
+    const T hs = VT::narrow(hw);
+    const mask_t<T> behind = hs < lit<T>(0);
+    const mask_t<T> flip = behind && mask_t<T>(light.two_sided);
+    f.h = select<T>(flip, -hs, hs);
+    f.nf = select<T>(flip, -light.n, light.n);
+    const T smallest = lit<T>(std::numeric_limits<scalar_t<T>>::min());
+    f.valid = f.h > smallest && light.lx > lit<T>(0) && light.ly > lit<T>(0) && isfinite(f.x0) && isfinite(f.x1) &&
+              isfinite(f.y0) && isfinite(f.y1) && isfinite(f.h);
+    return f;
+}
+
+}  // namespace rectsample
