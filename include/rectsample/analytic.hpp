@@ -1,9 +1,10 @@
 // rectsample/analytic.hpp - exact ground truth: solid angle and irradiance of a rectangle.
 //
-// solid_angle: Van Oosterom & Strackee 1983 (IEEE TBME 30(2)), eq. 8, on two triangles.
+// solid_angle: Van Oosterom & Strackee 1983 (IEEE TBME 30(2)), eq. 8, on two triangles, or on
+// the four quadrants about the foot of p when it lies over the light.
 // projected_solid_angle: Lambert's polygon formula (Arvo 1995 thesis, eq. 3.11), with the
 // light clipped against the receiver's horizon. Templated on the scalar: use long double
-// for references. Scalar types only (these are not hot paths).
+// for references. solid_angle also takes packets; the irradiance (a clipping loop) is scalar.
 #pragma once
 
 #include "rect.hpp"
@@ -16,22 +17,33 @@ namespace detail {
 /// Van Oosterom-Strackee: solid angle of the triangle (a, b, c) seen from the origin,
 /// given the triple product a.(b x c) computed accurately by the caller.
 template <class T>
-T vos_triangle(const vec3<T>& a, const vec3<T>& b, const vec3<T>& c, T triple) {
+T vos_triangle(const vec3<T>& a, const vec3<T>& b, const vec3<T>& c, const T& triple) {
     const T la = length(a), lb = length(b), lc = length(c);
     const T den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
-    return T(2) * std::atan2(std::abs(triple), den);
+    return lit<T>(2) * atan2(abs(triple), den);
 }
 }  // namespace detail
 
 /// Solid angle [sr] subtended by the light at p; 0 where p cannot see its emitting side.
+/// Branch-free: T may be a packet (one shading point per lane).
 template <class T>
 T solid_angle(const rect<T>& light, const vec3<T>& p) {
     const local_frame<T> f = make_local_frame(light, p);
-    if (!f.valid) return T(0);
-    // corners relative to p in the light's frame (x, y, -h): the triple products are exactly h*lx*ly
+    // corners relative to p in the light's frame (x, y, -h): both triple products are exactly h*lx*ly
     const vec3<T> c0{f.x0, f.y0, -f.h}, c1{f.x1, f.y0, -f.h}, c2{f.x1, f.y1, -f.h}, c3{f.x0, f.y1, -f.h};
     const T triple = f.h * light.lx * light.ly;
-    return detail::vos_triangle(c0, c1, c2, triple) + detail::vos_triangle(c0, c2, c3, triple);
+    const T split = detail::vos_triangle(c0, c1, c2, triple) + detail::vos_triangle(c0, c2, c3, triple);
+    // With the foot of p inside, the diagonal split cancels (relative error ~ eps d^3 / (h A) near
+    // the diagonal): sum the four quadrants about the foot instead, atan2(X Y, h sqrt(X^2+Y^2+h^2)),
+    // each well-conditioned and positive.
+    auto quadrant = [&](const T& x, const T& y) {
+        const T ax = abs(x), ay = abs(y);
+        return atan2(ax * ay, f.h * sqrt(ax * ax + ay * ay + f.h * f.h));
+    };
+    const T quads = quadrant(f.x0, f.y0) + quadrant(f.x1, f.y0) + quadrant(f.x1, f.y1) + quadrant(f.x0, f.y1);
+    const mask_t<T> inside = f.x0 < lit<T>(0) && f.x1 > lit<T>(0) && f.y0 < lit<T>(0) && f.y1 > lit<T>(0);
+    const T omega = select<T>(inside, quads, split);
+    return select<T>(f.valid && isfinite(omega), omega, lit<T>(0));
 }
 
 /// Integral over the light's solid angle of max(0, dot(w, normal)) [sr]: the unoccluded
@@ -40,7 +52,8 @@ T solid_angle(const rect<T>& light, const vec3<T>& p) {
 template <class T>
 T projected_solid_angle(const rect<T>& light, const vec3<T>& p, const vec3<T>& normal) {
     const local_frame<T> f = make_local_frame(light, p);
-    if (!f.valid || !(length(normal) > T(0))) return T(0);
+    const T ln = length(normal);
+    if (!f.valid || !(ln > T(0)) || !std::isfinite(ln)) return T(0);
     const vec3<T> nw = normalize(normal);
     // receiver normal in the light's frame (ux, uy, nf); corners relative to p in that frame
     const vec3<T> m{dot(nw, light.ux), dot(nw, light.uy), dot(nw, f.nf)};
@@ -70,7 +83,8 @@ T projected_solid_angle(const rect<T>& light, const vec3<T>& p, const vec3<T>& n
         sum += theta * dot(g, m) / lg;
     }
     // corners run counter-clockwise about nf, so seen from p (below, along -nf) the sum is negative
-    return std::abs(sum) * T(0.5);
+    const T r = std::abs(sum) * T(0.5);
+    return std::isfinite(r) ? r : T(0);
 }
 
 /// Integral over the light's solid angle of the cosine at the light, cos theta' [sr]

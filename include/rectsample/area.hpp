@@ -43,7 +43,12 @@ struct rect_view {
         const T x = r.t * dot(wi, ux), y = r.t * dot(wi, uy);
         r.a = x - f.x0;
         r.b = y - f.y0;
-        r.inside = front && r.a >= lit<T>(0) && r.a <= lx && r.b >= lit<T>(0) && r.b <= ly && isfinite(r.t);
+        // accept hits within rounding of the edges (a direction sampled on an edge must not get
+        // pdf 0); t = h / cos carries a relative error of a few ulps / cos
+        const T slack = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon());
+        const T ic = lit<T>(1) + lit<T>(1) / select<T>(front, r.cos_light, lit<T>(1));
+        const T ta = slack * (lx + abs(f.x0) + (abs(x) + r.t) * ic), tb = slack * (ly + abs(f.y0) + (abs(y) + r.t) * ic);
+        r.inside = front && r.a >= -ta && r.a <= lx + ta && r.b >= -tb && r.b <= ly + tb && isfinite(r.t);
         return r;
     }
 };

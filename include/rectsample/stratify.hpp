@@ -11,7 +11,7 @@ vec2<T> stratum(int i, int j, int nx, int ny, const vec2<T>& xi) {
     const T top = lit<T>(one_minus_epsilon<T>());
     const T fx = lit<T>(static_cast<long double>(i)), fy = lit<T>(static_cast<long double>(j));
     const T sx = lit<T>(static_cast<long double>(nx)), sy = lit<T>(static_cast<long double>(ny));
-    return {vmin((fx + xi.x) / sx, top), vmin((fy + xi.y) / sy, top)};
+    return {clamp((fx + xi.x) / sx, lit<T>(0), top), clamp((fy + xi.y) / sy, lit<T>(0), top)};
 }
 
 /// Draw one sample per stratum of an nx x ny grid from `sampler` (anything with sample(vec2)),

@@ -1,0 +1,137 @@
+// rectsample-bench: per-sample cost of every method x operation x category x precision, with
+// the area baseline in the same run, and a closing table of ratios to area.
+//   rectsample-bench [--methods a,b,...] [--categories c,...] [google benchmark flags]
+#include "methods.hpp"
+
+#include <rectsample/testing/benchmark.hpp>
+#ifdef RECTSAMPLE_BENCH_SIMD
+#include <rectsample/simd.hpp>
+#endif
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+using namespace rectsample;
+using namespace rectsample::testing;
+
+// Records the real time per sample of every run (medians over repetitions are taken at the end).
+class ratio_reporter : public benchmark::ConsoleReporter {
+public:
+    std::map<std::string, std::vector<double>> ns;
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& r : runs) {
+            if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+            const std::string name = r.benchmark_name();
+            const std::string base = name.substr(0, name.find("/repeats"));
+            const auto it = items_per_iteration().find(base);
+            if (it == items_per_iteration().end()) continue;
+            const double ns_iter = r.GetAdjustedRealTime() * benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e9;
+            ns[base].push_back(ns_iter / it->second);
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+std::vector<std::string> split(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+#ifdef RECTSAMPLE_BENCH_SIMD
+// One shading point per lane: the area sampler on std::experimental::native_simd<float>.
+using P = std::experimental::native_simd<float>;
+void register_simd_area(category c) {
+    const bench_bank<float> b = make_bench_bank<float>(c, 4096);
+    const std::size_t W = P::size(), n = b.size() / W;
+    std::vector<rect<P>> lights;
+    std::vector<vec3<P>> pts;
+    std::vector<vec2<P>> us;
+    for (std::size_t i = 0; i < n; ++i) {
+        lights.push_back(rect_cast<P>(b.lights[i * W]));  // lane 0's light for the packet
+        vec3<P> p{};
+        vec2<P> u{};
+        for (std::size_t l = 0; l < W; ++l) {
+            p.x[l] = b.points[i * W + l].x;
+            p.y[l] = b.points[i * W + l].y;
+            p.z[l] = b.points[i * W + l].z;
+            u.x[l] = b.u[i * W + l].x;
+            u.y[l] = b.u[i * W + l].y;
+        }
+        pts.push_back(p);
+        us.push_back(u);
+    }
+    const std::string name = std::string("area/sample1-simd") + std::to_string(W) + "/" + to_string(c) + "/float";
+    items_per_iteration()[name] = static_cast<double>(n * W);
+    benchmark::RegisterBenchmark(name.c_str(), [lights, pts, us, n, W](benchmark::State& state) {
+        for (auto _ : state)
+            for (std::size_t i = 0; i < n; ++i) {
+                const area_sampler<P> s(lights[i], pts[i]);
+                const auto ls = s.sample(us[i]);
+                benchmark::DoNotOptimize(ls);
+            }
+        state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n * W));
+    });
+}
+#endif
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<std::string> methods = rectsample::tools::method_names(), cats;
+    for (auto c : all_categories) cats.push_back(to_string(c));
+    std::vector<char*> rest{argv[0]};
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strncmp(argv[i], "--methods=", 10)) methods = split(argv[i] + 10);
+        else if (!std::strncmp(argv[i], "--categories=", 13)) cats = split(argv[i] + 13);
+        else rest.push_back(argv[i]);
+    }
+    if (std::find(methods.begin(), methods.end(), "area") == methods.end()) methods.insert(methods.begin(), "area");
+    std::vector<category> cs;
+    for (const std::string& cn : cats) {
+        category c;
+        if (!parse_category(cn, c)) {
+            std::fprintf(stderr, "rectsample-bench: unknown category %s\n", cn.c_str());
+            return 2;
+        }
+        cs.push_back(c);
+    }
+    for (const std::string& m : methods)
+        if (!rectsample::tools::with_method(m, [&](const auto& adapter) { register_all(adapter, cs); })) {
+            std::fprintf(stderr, "rectsample-bench: unknown method %s\n", m.c_str());
+            return 2;
+        }
+#ifdef RECTSAMPLE_BENCH_SIMD
+    for (category c : cs) register_simd_area(c);
+#endif
+    int rargc = static_cast<int>(rest.size());
+    benchmark::Initialize(&rargc, rest.data());
+    ratio_reporter rep;
+    benchmark::RunSpecifiedBenchmarks(&rep);
+    // ratio table: every row against area/<same operation>/<category>/<precision>
+    std::printf("\n| benchmark | ns/sample | ratio to area |\n|---|---|---|\n");
+    for (const auto& [name, v] : rep.ns) {
+        const double t = median(v);
+        const auto p1 = name.find('/'), p2 = name.find('/', p1 + 1);
+        std::string op = name.substr(p1 + 1, p2 - p1 - 1);
+        if (op.rfind("sample1-simd", 0) == 0) op = "sample1";
+        const std::string base = "area/" + op + name.substr(p2);
+        const auto it = rep.ns.find(base);
+        if (it != rep.ns.end()) std::printf("| %s | %.2f | %.2fx |\n", name.c_str(), t, t / median(it->second));
+        else std::printf("| %s | %.2f | - |\n", name.c_str(), t);
+    }
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,389 @@
+// rectsample/testing/checks.hpp - the property checks every sampler must pass, per stress
+// category: (1) reported pdf == density actually sampled (long-double Jacobian of the map),
+// (2) sample().pdf == pdf(sample().wi), (3) no NaN/Inf/negative pdf, no point off the light,
+// (4) unbiasedness of E[1/pdf] = Omega, of the integral of cos theta' and of the irradiance,
+// within 4 exact standard errors, (6) round trip u -> wi -> u, (7) the pdf integrates to one
+// over the solid angle (independent adaptive quadrature of the pdf formula, in long double
+// with the tested precision's parameters; pdf-by-direction in the tested precision is (2)). The chi-square test (5) is chi2.hpp.
+#pragma once
+
+#include "../analytic.hpp"
+#include "../light_sample.hpp"
+#include "quadrature.hpp"
+#include "stats.hpp"
+#include "stress_bank.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace rectsample::testing {
+
+using ld = long double;
+
+struct stress_options {
+    int configs = 200;             ///< configurations drawn per category
+    int samples = 500;             ///< samples per configuration
+    std::uint64_t seed = 1;
+    double forced_u_fraction = 0.04;  ///< draws with a coordinate forced to 0 or to the largest value below 1
+    int bias_configs = 48;         ///< of those, how many also get the unbiasedness and integral checks
+    int bias_samples = 4096;       ///< samples per configuration for the unbiasedness check
+};
+
+/// Counts of every failure kind of stress-bank.md, for one sampler, precision and category.
+struct stress_report {
+    std::string method, precision, category;
+    long long configs = 0, configs_visible = 0, samples = 0, valid_samples = 0;
+    // hard failures
+    long long nan_pdf = 0, inf_pdf = 0, negative_pdf = 0, nan_point = 0, off_rect = 0;
+    // soft failures (fractions reported)
+    long long invalid_visible = 0;   ///< no sample although the light is visible (pdf 0)
+    long long pdf_off_1e2 = 0;       ///< |pdf / density - 1| > 1e-2
+    long long pdf_off_2x = 0;        ///< pdf off by more than 2x
+    long long pdf_dir_mismatch = 0;  ///< sample().pdf != pdf(sample().wi) beyond rounding
+    long long map_off_1e3 = 0;       ///< point farther than 1e-3 of the light's size from the long-double map
+    long long inverse_tested = 0, inverse_off_1e3 = 0;  ///< |invert(sample(u).wi) - u| > 1e-3 (or invalid)
+    long long reference_invalid = 0; ///< the long-double reference could not evaluate (not counted above)
+    // statistics
+    long long bias_configs = 0;
+    long long bias_flags_solid_angle = 0, bias_flags_cosine = 0, bias_flags_irradiance = 0;  ///< see bias_test
+    double max_abs_z = 0;  ///< largest |mean - exact| / standard error met (exact moments)
+    long long integral_tested = 0, integral_off = 0;  ///< |integral of pdf d omega - 1| beyond tolerance
+    double max_integral_error = 0;
+    long long support_gaps = 0;       ///< pdf 0 where the integrand is not (would bias)
+
+    long long hard_failures() const { return nan_pdf + inf_pdf + negative_pdf + nan_point + off_rect; }
+};
+
+namespace detail {
+
+template <class T> constexpr ld eps() { return static_cast<ld>(std::numeric_limits<T>::epsilon()); }
+
+/// Corner-relative coordinates (a, b) and plane offset of a world point, in long double.
+inline void light_coords(const rect<ld>& L, const vec3<ld>& x, ld& a, ld& b, ld& z) {
+    const vec3<ld> d = x - L.s;
+    a = dot(d, L.ux);
+    b = dot(d, L.uy);
+    z = dot(d, L.n);
+}
+
+/// Evaluate a (reference) sampler of any scalar type at long-double arguments.
+template <class R>
+auto sample_at(const R& ref, ld u1, ld u2) {
+    using S = typename R::scalar;
+    return ref.sample(vec2<S>{static_cast<S>(u1), static_cast<S>(u2)});
+}
+template <class R>
+ld pdf_at(const R& ref, const vec3<ld>& w) {
+    using S = typename R::scalar;
+    return static_cast<ld>(ref.pdf(vec_cast<S>(w)));
+}
+
+template <class R>
+bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b) {
+    const auto s = sample_at(ref, u1, u2);
+    if (!static_cast<bool>(s.valid)) return false;
+    ld z;
+    light_coords(L, vec_cast<ld>(s.point), a, b, z);
+    return std::isfinite(a) && std::isfinite(b);
+}
+
+/// Density (solid angle) of the reference map at u, by central differences of the point's
+/// rectangle coordinates: p_w = d^2 / (cos theta' |d(a,b)/du|). Returns false if not evaluable.
+template <class R>
+bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_p, ld u1, ld u2, ld& density,
+                       ld& a0, ld& b0) {
+    if (!ref_point(ref, u1, u2, L, a0, b0)) return false;
+    const ld step = 1e-6L, top = 1.0L - 1e-12L;
+    auto range = [&](ld u, ld& lo, ld& hi) {
+        lo = u - step;
+        hi = u + step;
+        if (lo < 0) { lo = 0; hi = 2 * step; }
+        if (hi > top) { hi = top; lo = top - 2 * step; }
+    };
+    ld l1, h1, l2, h2;
+    range(u1, l1, h1);
+    range(u2, l2, h2);
+    ld aA, bA, aB, bB, aC, bC, aD, bD;
+    if (!ref_point(ref, h1, u2, L, aA, bA) || !ref_point(ref, l1, u2, L, aB, bB) || !ref_point(ref, u1, h2, L, aC, bC) ||
+        !ref_point(ref, u1, l2, L, aD, bD))
+        return false;
+    const ld da1 = (aA - aB) / (h1 - l1), db1 = (bA - bB) / (h1 - l1);
+    const ld da2 = (aC - aD) / (h2 - l2), db2 = (bC - bD) / (h2 - l2);
+    const ld jac = std::abs(da1 * db2 - da2 * db1);
+    const vec3<ld> x = L.s + L.ux * a0 + L.uy * b0;
+    const ld d = length(x - p);
+    density = d * d * d / (h_p * jac);  // d^2 / cos, cos = h / d
+    return std::isfinite(density) && density > 0;
+}
+
+/// The light a sampler of precision T sees, in long double with an exactly orthonormal frame:
+/// the plane is the one through s with the stored normal (what every setup measures heights
+/// against), the edges are the stored ones projected into it. The stored frame is orthonormal
+/// only to T's rounding, which at grazing incidence would otherwise dominate the comparison.
+template <class T>
+rect<ld> reference_light(const rect<T>& light) {
+    rect<ld> L = rect_cast<ld>(light);
+    L.n = normalize(L.n);
+    L.ux = normalize(L.ux - L.n * dot(L.ux, L.n));
+    L.uy = cross(L.n, L.ux);
+    return L;
+}
+
+inline ld rel_err(ld a, ld b) { return std::abs(a - b) / std::max(std::abs(b), std::numeric_limits<ld>::min()); }
+
+}  // namespace detail
+
+/// Verdict on one estimate of a known integral.
+struct bias_verdict {
+    double z = 0;          ///< (mean - exact) / standard error, from the exact second moment
+    double tail_p = 1;     ///< distribution-free bound on the probability of a deviation this large
+    bool flagged = false;  ///< |z| > 4 and tail_p < 6.3e-5 (the two-sided 4-sigma level)
+};
+
+/// Is `mean`, an average of n independent non-negative estimates X = f/pdf of `exact`, biased?
+/// The standard error comes from the exact second moment `second` = E[X^2] (by quadrature),
+/// not from the sample, which under-reports it for heavy tails (area sampling close above a
+/// light). A 4-sigma normal test alone is not sound there (the CLT is far from holding at any
+/// practical n), so a deviation is flagged only if a distribution-free tail bound agrees:
+/// Bernstein's inequality above the mean (X <= bound), and the sub-Gaussian lower tail of
+/// non-negative variables below it, P(mean - E <= -t) <= exp(-n t^2 / (2 E[X^2])) (Maurer 2003).
+/// `rho` allows for the relative rounding of the sampler's precision.
+inline bias_verdict bias_test(ld mean, ld exact, ld second, ld bound, int n, ld rho) {
+    bias_verdict v;
+    const ld var = std::max<ld>(0, second - exact * exact);
+    const ld slack = std::abs(exact) * rho;
+    const ld se = std::sqrt(var / n + slack * slack);
+    const ld dev = mean - exact;
+    v.z = se > 0 ? static_cast<double>(dev / se) : (dev == 0 ? 0.0 : 1e300);
+    const ld t = std::max<ld>(0, std::abs(dev) - slack);
+    ld expo;
+    if (dev > 0) expo = n * t * t / (2 * var + 2 * bound * t / 3);
+    else expo = n * t * t / (2 * std::max(second, std::numeric_limits<ld>::min()));
+    v.tail_p = static_cast<double>(std::exp(-std::min<ld>(expo, 700)));
+    v.flagged = !(std::abs(v.z) <= 4) && v.tail_p < 6.3e-5;
+    return v;
+}
+
+/// Run every per-sample check and the unbiasedness checks of `adapter` in precision T on
+/// `opt.configs` configurations of category `cat`.
+template <class T, class Adapter>
+stress_report run_stress(const Adapter& adapter, category cat, const stress_options& opt = {}) {
+    stress_report rep;
+    rep.method = Adapter::name;
+    rep.precision = std::numeric_limits<T>::digits <= 24 ? "float" : (std::numeric_limits<T>::digits <= 53 ? "double" : "long double");
+    rep.category = to_string(cat);
+    pcg32 g(opt.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(cat) + 1, 17);
+    const ld top_u = static_cast<ld>(one_minus_epsilon<T>());
+    const ld rho = std::numeric_limits<T>::digits <= 24 ? 1e-3L : 1e-9L;  // rounding allowance in the bias check
+    for (int ci = 0; ci < opt.configs; ++ci) {
+        const configuration cfg = draw(cat, g);
+        const typed_configuration<T> tc = convert<T>(cfg);
+        if (!tc.ok) continue;
+        ++rep.configs;
+        const rect<ld> L = detail::reference_light(tc.light);
+        const vec3<ld> p = vec_cast<ld>(tc.p), nr = vec_cast<ld>(tc.receiver_normal);
+        const local_frame<ld> F = make_local_frame(L, p);
+        const ld omega = solid_angle(L, p);
+        const bool visible = F.valid && omega > 0;
+        rep.configs_visible += visible;
+        const auto s = adapter.template make<T, T>(tc.light, tc.p, tc.receiver_normal);
+        const auto ref = adapter.template make<ld, T>(L, p, nr);
+        const ld size = std::max(L.lx, L.ly);
+        const ld extent = std::max({std::abs(L.s.x), std::abs(L.s.y), std::abs(L.s.z)}) + L.lx + L.ly;
+        const ld off_tol = 8 * detail::eps<T>() * extent;
+        const bool do_bias = ci < opt.bias_configs && visible && Adapter::unbiased;
+        const int n = do_bias ? std::max(opt.samples, opt.bias_samples) : opt.samples;
+        ld acc[3] = {0, 0, 0};
+        for (int k = 0; k < n; ++k) {
+            vec2<T> u{uniform01<T>(g), uniform01<T>(g)};
+            if (g.next_double() < opt.forced_u_fraction) {
+                const T v = (g.next_u32() & 1u) ? T(0) : one_minus_epsilon<T>();
+                ((g.next_u32() & 1u) ? u.x : u.y) = v;
+            }
+            const bool full = k < opt.samples;  // the per-sample checks
+            const auto ls = s.sample(u);
+            if (full) ++rep.samples;
+            const ld pdf = static_cast<ld>(ls.pdf);
+            if (full) {
+                if (std::isnan(pdf)) ++rep.nan_pdf;
+                else if (std::isinf(pdf)) ++rep.inf_pdf;
+                else if (pdf < 0) ++rep.negative_pdf;
+                if (!std::isfinite(static_cast<ld>(ls.point.x)) || !std::isfinite(static_cast<ld>(ls.point.y)) ||
+                    !std::isfinite(static_cast<ld>(ls.point.z)))
+                    ++rep.nan_point;
+            }
+            const bool valid = static_cast<bool>(ls.valid) && pdf > 0 && std::isfinite(pdf);
+            if (!valid) {
+                if (full && visible) ++rep.invalid_visible;
+                continue;
+            }
+            if (full) ++rep.valid_samples;
+            const vec3<ld> x = vec_cast<ld>(ls.point);
+            ld a, b, z;
+            detail::light_coords(L, x, a, b, z);
+            if (full && (!(a >= -off_tol) || !(a <= L.lx + off_tol) || !(b >= -off_tol) || !(b <= L.ly + off_tol) ||
+                         !(std::abs(z) <= off_tol)))
+                ++rep.off_rect;
+            // the integrand is evaluated at the sampled point projected onto the light, in long
+            // double: rounding of the returned world point is not the sampler's density
+            const vec3<ld> w = normalize((L.ux * (a + F.x0) + L.uy * (b + F.y0)) - F.nf * F.h);
+            if (do_bias) {
+                const ld cl = std::max<ld>(0, -dot(w, F.nf)), cr = std::max<ld>(0, dot(w, nr));
+                acc[0] += 1 / pdf;
+                acc[1] += cl / pdf;
+                acc[2] += cr / pdf;
+            }
+            if (!full) continue;
+            // (1) density actually sampled, and the point vs the exact map
+            ld dens, ar, br;
+            const ld u1 = std::min(static_cast<ld>(u.x), top_u), u2 = std::min(static_cast<ld>(u.y), top_u);
+            if (detail::reference_density(ref, L, p, F.h, u1, u2, dens, ar, br)) {
+                const ld e = detail::rel_err(pdf, dens);
+                if (e > 1e-2L) ++rep.pdf_off_1e2;
+                if (pdf > 2 * dens || 2 * pdf < dens) ++rep.pdf_off_2x;
+                if (std::max(std::abs(a - ar), std::abs(b - br)) > 1e-3L * size) ++rep.map_off_1e3;
+            } else {
+                ++rep.reference_invalid;
+            }
+            // (2) pdf by direction; the tolerance follows the conditioning of the ray/plane hit
+            const ld cos_l = std::max<ld>(F.h / length(x - p), std::numeric_limits<ld>::min());
+            const ld pd = static_cast<ld>(s.pdf(ls.wi));
+            if (!(detail::rel_err(pd, pdf) <= 64 * detail::eps<T>() * (1 + 1 / cos_l))) ++rep.pdf_dir_mismatch;
+            // (6) round trip
+            if constexpr (Adapter::has_inverse) {
+                ++rep.inverse_tested;
+                const auto iu = s.invert(ls.wi);
+                const ld du = std::max(std::abs(static_cast<ld>(iu.u.x) - static_cast<ld>(u.x)),
+                                       std::abs(static_cast<ld>(iu.u.y) - static_cast<ld>(u.y)));
+                if (!static_cast<bool>(iu.valid) || !(du <= 1e-3L)) ++rep.inverse_off_1e3;
+            }
+        }
+        if (!do_bias) continue;
+        // (4) unbiasedness against exact values with exact standard errors, (7) the integral of the pdf
+        ++rep.bias_configs;
+        const ld exact[3] = {omega, cosine_weighted_solid_angle(L, p), projected_solid_angle(L, p, nr)};
+        bool gap = false;
+        auto dir_at = [&](ld aa, ld bb, ld& jac) {
+            const vec3<ld> d = (L.ux * (aa + F.x0) + L.uy * (bb + F.y0)) - F.nf * F.h;  // from p, foot-relative
+            const ld dist = length(d);
+            jac = F.h / (dist * dist * dist);  // d omega / dA = cos / d^2
+            return d / dist;
+        };
+        // the integrands peak at the foot of p (width ~h): pre-split the light geometrically there
+        const std::vector<ld> xs = graded_breaks(0, L.lx, -F.x0, F.h), ys = graded_breaks(0, L.ly, -F.y0, F.h);
+        for (int f = 0; f < 3; ++f) {
+            ld sup = 0;  // largest value of f / pdf met by the quadrature: the bound B for Bernstein
+            auto integrand = [&](ld aa, ld bb) -> ld {
+                ld jac;
+                const vec3<ld> w = dir_at(aa, bb, jac);
+                const ld val = f == 0 ? 1 : (f == 1 ? -dot(w, F.nf) : std::max<ld>(0, dot(w, nr)));
+                if (val <= 0) return 0;
+                const ld q = detail::pdf_at(ref, w);
+                if (!(q > 0)) {
+                    gap = true;
+                    return 0;
+                }
+                sup = std::max(sup, val / q);
+                return val * val / q * jac;
+            };
+            const quadrature_result m2 = integrate_rectangle(integrand, xs, ys, 1e-7L, 0, 1500);
+            const bias_verdict v = bias_test(acc[f] / n, exact[f], m2.value + m2.error, 2 * sup, n, rho);
+            rep.max_abs_z = std::max(rep.max_abs_z, std::abs(v.z));
+            if (v.flagged) (f == 0 ? rep.bias_flags_solid_angle : f == 1 ? rep.bias_flags_cosine : rep.bias_flags_irradiance)++;
+        }
+        if (gap) ++rep.support_gaps;
+        {
+            auto integrand = [&](ld aa, ld bb) -> ld {
+                ld jac;
+                const vec3<ld> w = dir_at(aa, bb, jac);
+                const ld q = detail::pdf_at(ref, w);
+                return std::isfinite(q) ? q * jac : 0;
+            };
+            const quadrature_result qi = integrate_rectangle(integrand, xs, ys, 1e-9L, 0, 1500);
+            ++rep.integral_tested;
+            const ld err = std::abs(qi.value - 1);
+            const ld tol = 1e-6L + 4 * qi.error;
+            rep.max_integral_error = std::max(rep.max_integral_error, static_cast<double>(err));
+            if (!(err <= tol)) ++rep.integral_off;
+        }
+    }
+    return rep;
+}
+
+/// A stress report as one line per failure kind (what rectsample-stress prints).
+inline std::string format_table(const stress_report* reports, std::size_t count) {
+    std::ostringstream o;
+    auto pct = [](long long k, long long n) {
+        std::ostringstream s;
+        s.precision(3);
+        if (n == 0) s << "-";
+        else s << k << " (" << 100.0 * static_cast<double>(k) / static_cast<double>(n) << "%)";
+        return s.str();
+    };
+    o << "| measure |";
+    for (std::size_t i = 0; i < count; ++i) o << " " << reports[i].category << " |";
+    o << "\n|---|";
+    for (std::size_t i = 0; i < count; ++i) o << "---|";
+    o << "\n";
+    auto row = [&](const char* name, auto get) {
+        o << "| " << name << " |";
+        for (std::size_t i = 0; i < count; ++i) o << " " << get(reports[i]) << " |";
+        o << "\n";
+    };
+    using R = stress_report;
+    row("configurations (visible)", [](const R& r) { return std::to_string(r.configs) + " (" + std::to_string(r.configs_visible) + ")"; });
+    row("samples (valid)", [](const R& r) { return std::to_string(r.samples) + " (" + std::to_string(r.valid_samples) + ")"; });
+    row("NaN pdf", [&](const R& r) { return pct(r.nan_pdf, r.samples); });
+    row("Inf pdf", [&](const R& r) { return pct(r.inf_pdf, r.samples); });
+    row("negative pdf", [&](const R& r) { return pct(r.negative_pdf, r.samples); });
+    row("NaN point", [&](const R& r) { return pct(r.nan_point, r.samples); });
+    row("point off the rectangle", [&](const R& r) { return pct(r.off_rect, r.valid_samples); });
+    row("pdf 0 although visible", [&](const R& r) { return pct(r.invalid_visible, r.samples); });
+    row("pdf vs density > 1e-2", [&](const R& r) { return pct(r.pdf_off_1e2, r.valid_samples); });
+    row("pdf vs density > 2x", [&](const R& r) { return pct(r.pdf_off_2x, r.valid_samples); });
+    row("point vs exact map > 1e-3", [&](const R& r) { return pct(r.map_off_1e3, r.valid_samples); });
+    row("pdf(sample) != pdf(direction)", [&](const R& r) { return pct(r.pdf_dir_mismatch, r.valid_samples); });
+    row("inverse round trip > 1e-3", [&](const R& r) { return pct(r.inverse_off_1e3, r.inverse_tested); });
+    row("reference not evaluable", [&](const R& r) { return pct(r.reference_invalid, r.valid_samples); });
+    row("biased (z>4, tail p<6e-5): Omega / cos / E", [](const R& r) {
+        return std::to_string(r.bias_flags_solid_angle) + " / " + std::to_string(r.bias_flags_cosine) + " / " +
+               std::to_string(r.bias_flags_irradiance) + " of " + std::to_string(r.bias_configs);
+    });
+    row("max |z|", [](const R& r) { std::ostringstream s; s.precision(2); s << std::fixed << r.max_abs_z; return s.str(); });
+    row("integral of pdf != 1", [&](const R& r) {
+        std::ostringstream s;
+        s.precision(2);
+        s << pct(r.integral_off, r.integral_tested) << ", max " << std::scientific << r.max_integral_error;
+        return s.str();
+    });
+    row("pdf 0 where integrand is not", [&](const R& r) { return pct(r.support_gaps, r.bias_configs); });
+    return o.str();
+}
+
+/// JSON object for one report.
+inline std::string format_json(const stress_report& r) {
+    std::ostringstream o;
+    o.precision(6);
+    o << "{\"method\":\"" << r.method << "\",\"precision\":\"" << r.precision << "\",\"category\":\"" << r.category
+      << "\",\"configs\":" << r.configs << ",\"configs_visible\":" << r.configs_visible << ",\"samples\":" << r.samples
+      << ",\"valid_samples\":" << r.valid_samples << ",\"nan_pdf\":" << r.nan_pdf << ",\"inf_pdf\":" << r.inf_pdf
+      << ",\"negative_pdf\":" << r.negative_pdf << ",\"nan_point\":" << r.nan_point << ",\"off_rect\":" << r.off_rect
+      << ",\"invalid_visible\":" << r.invalid_visible << ",\"pdf_off_1e-2\":" << r.pdf_off_1e2
+      << ",\"pdf_off_2x\":" << r.pdf_off_2x << ",\"map_off_1e-3\":" << r.map_off_1e3
+      << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"inverse_tested\":" << r.inverse_tested
+      << ",\"inverse_off_1e-3\":" << r.inverse_off_1e3 << ",\"reference_invalid\":" << r.reference_invalid
+      << ",\"bias_configs\":" << r.bias_configs << ",\"bias_flags\":{\"solid_angle\":" << r.bias_flags_solid_angle
+      << ",\"cosine\":" << r.bias_flags_cosine << ",\"irradiance\":" << r.bias_flags_irradiance << "}"
+      << ",\"max_abs_z\":" << r.max_abs_z
+      << ",\"integral_tested\":" << r.integral_tested << ",\"integral_off\":" << r.integral_off
+      << ",\"max_integral_error\":" << r.max_integral_error << ",\"support_gaps\":" << r.support_gaps
+      << ",\"hard_failures\":" << r.hard_failures() << "}";
+    return o.str();
+}
+
+}  // namespace rectsample::testing

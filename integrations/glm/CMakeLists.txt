@@ -1,0 +1,10 @@
+# rectsample::glm - GLM vector adaptation (header only). Skipped when GLM is not installed.
+find_package(glm CONFIG QUIET)
+if(NOT glm_FOUND)
+  message(STATUS "rectsample: GLM not found, skipping integrations/glm")
+  return()
+endif()
+add_library(rectsample_glm INTERFACE)
+add_library(rectsample::glm ALIAS rectsample_glm)
+target_include_directories(rectsample_glm INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(rectsample_glm INTERFACE rectsample glm::glm)

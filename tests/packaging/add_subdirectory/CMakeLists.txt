@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.20)
+project(rectsample_add_subdirectory_consumer LANGUAGES CXX)
+add_subdirectory(${RECTSAMPLE_SOURCE_DIR} rectsample)
+if(RECTSAMPLE_BUILD_TESTS OR RECTSAMPLE_BUILD_BENCHMARKS OR RECTSAMPLE_BUILD_EXAMPLES)
+  message(FATAL_ERROR "rectsample's optional parts must default to OFF when it is not the top-level project")
+endif()
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE rectsample::rectsample)

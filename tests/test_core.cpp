@@ -1,0 +1,164 @@
+// Core types: rectangle builders, the local frame, analytic ground truth, area sampling, strata.
+#include <catch2/catch.hpp>
+
+#include <rectsample/analytic.hpp>
+#include <rectsample/area.hpp>
+#include <rectsample/stratify.hpp>
+#include <rectsample/testing/quadrature.hpp>
+#include <rectsample/testing/rng.hpp>
+#include <rectsample/testing/stress_bank.hpp>
+
+#include <cmath>
+#include <iostream>
+
+using namespace rectsample;
+using ld = long double;
+
+TEST_CASE("make_rect builds an orthonormal frame and refuses bad edges", "[rect]") {
+    const auto r = make_rect<double>({0, 0, 0}, {2, 0, 0}, {0, 3, 0});
+    REQUIRE(r.ok());
+    REQUIRE(r.value.area() == Approx(6.0));
+    REQUIRE(r.value.n.z == Approx(1.0));
+    REQUIRE(std::abs(dot(r.value.ux, r.value.uy)) <= 1e-15);
+    REQUIRE(length(r.value.center() - vec3<double>{1, 1.5, 0}) <= 1e-15);
+    CHECK(make_rect<double>({0, 0, 0}, {1, 0, 0}, {0.1, 1, 0}).status == rect_status::not_rectangular);
+    CHECK(make_rect<double>({0, 0, 0}, {0, 0, 0}, {0, 1, 0}).status == rect_status::degenerate);
+    CHECK(make_rect<double>({0, 0, 0}, {1, 0, 0}, {2, 0, 0}).status == rect_status::not_rectangular);
+    CHECK(make_rect<double>({0, NAN, 0}, {1, 0, 0}, {0, 1, 0}).status == rect_status::not_finite);
+    CHECK(make_rect<float>({0, 0, 0}, {1e-30f, 0, 0}, {0, 1e-30f, 0}).status == rect_status::degenerate);
+    CHECK(std::string(make_rect<double>({0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}).message()).find("perpendicular") != std::string::npos);
+}
+
+TEST_CASE("rectangles from a centre and axes, and from four corners", "[rect]") {
+    const auto c = make_rect_centered<double>({1, 2, 3}, {0, 0, 5}, {0, 7, 0}, 0.5, 2.0);
+    REQUIRE(c.ok());
+    REQUIRE(c.value.lx == Approx(1.0));
+    REQUIRE(c.value.ly == Approx(4.0));
+    REQUIRE(length(c.value.center() - vec3<double>{1, 2, 3}) <= 1e-14);
+    const vec3<double> p0{0, 0, 0}, p1{2, 0, 0}, p2{2, 1, 0}, p3{0, 1, 0};
+    const auto q = make_rect_from_corners(p0, p1, p2, p3);
+    REQUIRE(q.ok());
+    REQUIRE(q.value.n.z == Approx(1.0));
+    const auto w = make_rect_from_corners(p0, p3, p2, p1);  // other winding: normal flips
+    REQUIRE(w.ok());
+    REQUIRE(w.value.n.z == Approx(-1.0));
+    CHECK(make_rect_from_corners(p0, p1, vec3<double>{2, 1, 0.01}, p3).status == rect_status::not_planar);
+    CHECK(make_rect_from_corners(p0, p1, vec3<double>{2.3, 1, 0}, p3).status == rect_status::not_rectangular);
+    CHECK(make_rect_from_corners(p0, p1, vec3<double>{2, 1, 0}, vec3<double>{0.01, 1, 0}).status != rect_status::ok);
+}
+
+TEST_CASE("one-sided lights see only their front; two-sided ones both sides", "[rect]") {
+    auto r = make_rect<double>({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}).value;
+    CHECK(make_local_frame(r, vec3<double>{0, 0, 1}).valid);
+    CHECK_FALSE(make_local_frame(r, vec3<double>{0, 0, -1}).valid);
+    CHECK_FALSE(make_local_frame(r, vec3<double>{0.3, 0.2, 0}).valid);  // in the plane
+    r.two_sided = true;
+    const auto f = make_local_frame(r, vec3<double>{0, 0, -1});
+    REQUIRE(f.valid);
+    CHECK(f.h == Approx(1.0));
+    CHECK(f.nf.z == Approx(-1.0));
+    CHECK(solid_angle(r, vec3<double>{0, 0, -1}) == Approx(solid_angle(r, vec3<double>{0, 0, 1})));
+}
+
+TEST_CASE("solid angle: closed form on the axis and quadrature everywhere", "[analytic]") {
+    // square of side 2a seen from distance h on its axis: 4 atan(a^2 / (h sqrt(h^2 + 2 a^2)))
+    for (ld a : {1e-4L, 0.5L, 1.0L, 1e4L})
+        for (ld h : {1e-6L, 0.1L, 1.0L, 10.0L}) {
+            const auto r = make_rect<ld>({-a, -a, 0}, {2 * a, 0, 0}, {0, 2 * a, 0}).value;
+            const ld exact = 4 * std::atan(a * a / (h * std::sqrt(h * h + 2 * a * a)));
+            const ld got = solid_angle(r, vec3<ld>{0, 0, h});
+            INFO("a = " << static_cast<double>(a) << " h = " << static_cast<double>(h));
+            REQUIRE(std::abs(got - exact) <= 1e-15L * exact);
+        }
+    // random configurations of every category against adaptive quadrature of h / d^3 over the light
+    testing::pcg32 g(3);
+    int cases = 0;
+    for (auto cat : testing::all_categories)
+        for (int i = 0; i < 40; ++i) {
+            const auto c = testing::draw(cat, g);
+            const auto r = make_rect<ld>(vec_cast<ld>(c.corner), vec_cast<ld>(c.edge_x), vec_cast<ld>(c.edge_y)).value;
+            const vec3<ld> p = vec_cast<ld>(c.p);
+            const auto f = make_local_frame(r, p);
+            if (!f.valid) continue;
+            auto dens = [&](ld a, ld b) {
+                const ld x = f.x0 + a, y = f.y0 + b, d2 = x * x + y * y + f.h * f.h;
+                return f.h / (d2 * std::sqrt(d2));
+            };
+            auto cosw = [&](ld a, ld b) {
+                const ld x = f.x0 + a, y = f.y0 + b, d2 = x * x + y * y + f.h * f.h;
+                return f.h * f.h / (d2 * d2);
+            };
+            const auto xs = testing::graded_breaks(0, r.lx, -f.x0, f.h), ys = testing::graded_breaks(0, r.ly, -f.y0, f.h);
+            const auto q = testing::integrate_rectangle(dens, xs, ys, 1e-12L, 0, 4000);
+            const auto qc = testing::integrate_rectangle(cosw, xs, ys, 1e-12L, 0, 4000);
+            const ld om = solid_angle(r, p), cw = cosine_weighted_solid_angle(r, p);
+            INFO(testing::to_string(cat) << " h=" << static_cast<double>(f.h) << " omega=" << static_cast<double>(om));
+            REQUIRE(std::abs(om - q.value) <= 1e-9L * q.value + 4 * q.error);
+            REQUIRE(std::abs(cw - qc.value) <= 1e-7L * qc.value + 4 * qc.error);
+            ++cases;
+        }
+    std::cout << "[solid angle vs quadrature] " << cases << " visible configurations checked\n";
+    REQUIRE(cases > 80);
+}
+
+TEST_CASE("irradiance with the light cut by the receiver's horizon", "[analytic]") {
+    // unit square light at z = 1 facing down; receiver at the origin
+    const auto r = make_rect<ld>({-0.5L, -0.5L, 1}, {0, 1, 0}, {1, 0, 0}).value;
+    REQUIRE(r.n.z == Approx(-1.0));
+    const vec3<ld> p{0, 0, 0};
+    // receiver facing the light: equals the cosine-weighted solid angle
+    REQUIRE(std::abs(projected_solid_angle(r, p, vec3<ld>{0, 0, 1}) - cosine_weighted_solid_angle(r, p)) <= 1e-18L);
+    // receiver facing away: 0; facing sideways: half of the light by symmetry of |x|
+    REQUIRE(projected_solid_angle(r, p, vec3<ld>{0, 0, -1}) == 0);
+    auto quad = [&](vec3<ld> n) {
+        auto g = [&](ld a, ld b) {
+            const vec3<ld> x{-0.5L + b, -0.5L + a, 1};  // uy = +x, ux = +y for this light
+            const ld d = length(x);
+            return std::max<ld>(0, dot(x / d, n)) / (d * d * d);
+        };
+        return testing::integrate_rectangle(g, 0, 1, 0, 1, 1e-13L, 0, 20000);
+    };
+    for (vec3<ld> n : {vec3<ld>{1, 0, 0}, normalize(vec3<ld>{1, 0.3L, 0.2L}), normalize(vec3<ld>{-0.2L, 1, 0.05L})}) {
+        const auto q = quad(n);
+        REQUIRE(std::abs(projected_solid_angle(r, p, n) - q.value) <= 1e-9L + 4 * q.error);
+    }
+}
+
+TEST_CASE("area sampling: pdf, pdf by direction and inverse agree", "[area]") {
+    const auto r = make_rect<double>({-0.5, -0.5, 1}, {0, 1, 0}, {1, 0, 0}).value;
+    const area_sampler<double> s(r, vec3<double>{0.1, 0.2, 0});
+    REQUIRE(s.valid());
+    testing::pcg32 g(1);
+    for (int i = 0; i < 1000; ++i) {
+        const vec2<double> u{g.next_double(), g.next_double()};
+        const auto ls = s.sample(u);
+        REQUIRE(ls.valid);
+        REQUIRE(std::abs(length(ls.wi) - 1) <= 1e-14);
+        REQUIRE(std::abs(s.pdf(ls.wi) / ls.pdf - 1) <= 1e-12);
+        const auto iu = s.invert(ls.wi);
+        REQUIRE(iu.valid);
+        REQUIRE(std::abs(iu.u.x - u.x) + std::abs(iu.u.y - u.y) <= 1e-12);
+        REQUIRE(length(ls.point - (vec3<double>{0.1, 0.2, 0} + ls.wi * ls.distance)) <= 1e-12);
+    }
+    // a direction that misses
+    REQUIRE(s.pdf(normalize(vec3<double>{1, 0, 0.1})) == 0);
+    REQUIRE_FALSE(s.invert(normalize(vec3<double>{1, 0, 0.1})).valid);
+}
+
+TEST_CASE("stratified driver visits every stratum once", "[stratify]") {
+    const auto r = make_rect<double>({-0.5, -0.5, 1}, {0, 1, 0}, {1, 0, 0}).value;
+    const area_sampler<double> s(r, vec3<double>{0, 0, 0});
+    int count[4][3] = {};
+    double wsum = 0;
+    testing::pcg32 g(2);
+    sample_stratified(s, 4, 3, [&] { return vec2<double>{g.next_double(), g.next_double()}; },
+                      [&](const light_sample<double>& ls, double w) {
+                          const int i = static_cast<int>(ls.uv.x * 4), j = static_cast<int>(ls.uv.y * 3);
+                          ++count[i][j];
+                          wsum += w;
+                      });
+    for (auto& row : count)
+        for (int c : row) REQUIRE(c == 1);
+    REQUIRE(wsum == Approx(1.0));
+    REQUIRE(stratum(3, 2, 4, 3, vec2<float>{0.99999999f, 0.99999999f}).x < 1.0f);
+}
