@@ -1,0 +1,11 @@
+# libFuzzer targets (clang only). A short bounded run is registered as a test (label fuzz).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(STATUS "rectsample: fuzzers need clang (RECTSAMPLE_BUILD_FUZZERS ignored for ${CMAKE_CXX_COMPILER_ID})")
+  return()
+endif()
+add_executable(fuzz_samplers fuzz_samplers.cpp)
+target_link_libraries(fuzz_samplers PRIVATE rectsample_methods rectsample_warnings)
+target_compile_options(fuzz_samplers PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+target_link_options(fuzz_samplers PRIVATE -fsanitize=fuzzer,address,undefined)
+add_test(NAME fuzz_samplers_smoke COMMAND fuzz_samplers -runs=200000 -seed=1 -max_len=256)
+set_tests_properties(fuzz_samplers_smoke PROPERTIES LABELS fuzz)

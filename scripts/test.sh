@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Build and pass the whole test suite, from a fresh clone: set up, then configure + build + test
+# the presets `ci` (g++, Release with assertions), `asan` (ASan + UBSan, no recovery), `clang`
+# (clang 14, warnings as errors) and `fuzz` (a bounded libFuzzer run).
+#   scripts/test.sh            # all four
+#   scripts/test.sh ci         # one preset
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup-debian.sh
+presets=("$@")
+[ ${#presets[@]} -eq 0 ] && presets=(ci asan clang fuzz)
+for p in "${presets[@]}"; do
+  echo "=== workflow preset: $p"
+  cmake --workflow --preset "$p"
+done
