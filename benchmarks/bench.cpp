@@ -31,7 +31,7 @@ public:
             const std::string base = name.substr(0, name.find("/repeats"));
             const auto it = items_per_iteration().find(base);
             if (it == items_per_iteration().end()) continue;
-            const double ns_iter = r.GetAdjustedRealTime() * benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e9;
+            const double ns_iter = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e9;
             ns[base].push_back(ns_iter / it->second);
         }
         ConsoleReporter::ReportRuns(runs);

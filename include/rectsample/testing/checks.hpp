@@ -47,7 +47,7 @@ struct stress_report {
     long long pdf_dir_mismatch = 0;  ///< sample().pdf != pdf(sample().wi) beyond rounding
     long long map_off_1e3 = 0;       ///< point farther than 1e-3 of the light's size from the long-double map
     long long inverse_tested = 0, inverse_off_1e3 = 0;  ///< |invert(sample(u).wi) - u| > 1e-3 (or invalid)
-    long long reference_invalid = 0; ///< the long-double reference could not evaluate (not counted above)
+    long long reference_invalid = 0; ///< the reference density could not be resolved to 1e-3 (not counted above)
     // statistics
     long long bias_configs = 0;
     long long bias_flags_solid_angle = 0, bias_flags_cosine = 0, bias_flags_irradiance = 0;  ///< see bias_test
@@ -92,33 +92,65 @@ bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b) {
     return std::isfinite(a) && std::isfinite(b);
 }
 
-/// Density (solid angle) of the reference map at u, by central differences of the point's
-/// rectangle coordinates: p_w = d^2 / (cos theta' |d(a,b)/du|). Returns false if not evaluable.
+/// Density (solid angle) of the reference map at u, by central differences of either the
+/// point on the light (p_w = d^2 / (cos theta' |d(a,b)/du|)) or the direction
+/// (p_w = 1 / |dw/du1 x dw/du2|). The point map is near-linear for area-like samplers, the
+/// direction map for solid-angle samplers (whose point map is violently non-linear under a
+/// grazing point); each is taken at two steps, Richardson-extrapolated, and the one with the
+/// smaller error estimate is returned, that estimate in `fd_error`. False if not evaluable.
 template <class R>
 bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_p, ld u1, ld u2, ld& density,
-                       ld& a0, ld& b0) {
+                       ld& a0, ld& b0, ld& fd_error) {
     if (!ref_point(ref, u1, u2, L, a0, b0)) return false;
-    const ld step = 1e-6L, top = 1.0L - 1e-12L;
-    auto range = [&](ld u, ld& lo, ld& hi) {
-        lo = u - step;
-        hi = u + step;
-        if (lo < 0) { lo = 0; hi = 2 * step; }
-        if (hi > top) { hi = top; lo = top - 2 * step; }
+    const vec3<ld> x0 = L.s + L.ux * a0 + L.uy * b0;
+    const ld d0 = length(x0 - p);
+    const ld top = 1.0L - 1e-12L;
+    const vec3<ld> w0 = (x0 - p) / d0;
+    struct pt { ld a, b; vec3<ld> w; };
+    auto at = [&](ld v1, ld v2, pt& q) {
+        if (!ref_point(ref, v1, v2, L, q.a, q.b)) return false;
+        q.w = normalize((L.s + L.ux * q.a + L.uy * q.b) - p);
+        return true;
     };
-    ld l1, h1, l2, h2;
-    range(u1, l1, h1);
-    range(u2, l2, h2);
-    ld aA, bA, aB, bB, aC, bC, aD, bD;
-    if (!ref_point(ref, h1, u2, L, aA, bA) || !ref_point(ref, l1, u2, L, aB, bB) || !ref_point(ref, u1, h2, L, aC, bC) ||
-        !ref_point(ref, u1, l2, L, aD, bD))
-        return false;
-    const ld da1 = (aA - aB) / (h1 - l1), db1 = (bA - bB) / (h1 - l1);
-    const ld da2 = (aC - aD) / (h2 - l2), db2 = (bC - bD) / (h2 - l2);
-    const ld jac = std::abs(da1 * db2 - da2 * db1);
-    const vec3<ld> x = L.s + L.ux * a0 + L.uy * b0;
-    const ld d = length(x - p);
-    density = d * d * d / (h_p * jac);  // d^2 / cos, cos = h / d
-    return std::isfinite(density) && density > 0;
+    // derivative along coordinate c with step s: central inside, second-order one-sided at the ends
+    auto deriv = [&](int c, ld step, pt& d) {
+        const ld u = c == 0 ? u1 : u2;
+        auto eval = [&](ld v, pt& q) { return c == 0 ? at(v, u2, q) : at(u1, v, q); };
+        pt f1, f2;
+        if (u - step >= 0 && u + step <= top) {
+            if (!eval(u + step, f1) || !eval(u - step, f2)) return false;
+            d = {(f1.a - f2.a) / (2 * step), (f1.b - f2.b) / (2 * step), (f1.w - f2.w) / (2 * step)};
+            return true;
+        }
+        const ld sg = u - step < 0 ? 1 : -1;  // step inwards
+        if (!eval(u + sg * step, f1) || !eval(u + 2 * sg * step, f2)) return false;
+        auto one = [&](ld g0, ld g1, ld g2) { return sg * (-3 * g0 + 4 * g1 - g2) / (2 * step); };
+        d = {one(a0, f1.a, f2.a), one(b0, f1.b, f2.b),
+             vec3<ld>{one(w0.x, f1.w.x, f2.w.x), one(w0.y, f1.w.y, f2.w.y), one(w0.z, f1.w.z, f2.w.z)}};
+        return true;
+    };
+    ld est[2][2];  // [mode][step]
+    for (int k = 0; k < 2; ++k) {
+        const ld step = k == 0 ? 1e-5L : 2.5e-6L;
+        pt du, dv;
+        if (!deriv(0, step, du) || !deriv(1, step, dv)) return false;
+        const ld jac = std::abs(du.a * dv.b - dv.a * du.b);
+        est[0][k] = d0 * d0 * d0 / (h_p * jac);  // d^2 / cos, cos = h / d
+        est[1][k] = 1 / length(cross(du.w, dv.w));
+    }
+    ld best_err = std::numeric_limits<ld>::infinity();
+    for (int m = 0; m < 2; ++m) {
+        if (!std::isfinite(est[m][1]) || !(est[m][1] > 0)) continue;
+        // both differences are second order: Richardson-extrapolate the steps s and s/4
+        const ld extrapolated = (16 * est[m][1] - est[m][0]) / 15;
+        const ld e = std::abs(est[m][1] - est[m][0]) / (15 * est[m][1]);
+        if (e < best_err && extrapolated > 0) {
+            best_err = e;
+            density = extrapolated;
+        }
+    }
+    fd_error = best_err;
+    return std::isfinite(best_err);
 }
 
 /// The light a sampler of precision T sees, in long double with an exactly orthonormal frame:
@@ -239,14 +271,27 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
                 acc[2] += cr / pdf;
             }
             if (!full) continue;
-            // (1) density actually sampled, and the point vs the exact map
-            ld dens, ar, br;
-            const ld u1 = std::min(static_cast<ld>(u.x), top_u), u2 = std::min(static_cast<ld>(u.y), top_u);
-            if (detail::reference_density(ref, L, p, F.h, u1, u2, dens, ar, br)) {
+            // (1) the point vs the exact map, and the pdf vs the density actually sampled
+            ld ar = 0, br = 0;
+            if (detail::ref_point(ref, std::min(static_cast<ld>(u.x), top_u), std::min(static_cast<ld>(u.y), top_u), L, ar, br)) {
+                if (std::max(std::abs(a - ar), std::abs(b - br)) > 1e-3L * size) ++rep.map_off_1e3;
+            }
+            // The finite differences must resolve the density ten times better than the 1e-2 asked
+            // of it. Maps can be singular at the border of [0,1)^2 (a solid-angle map under a grazing
+            // point compresses a whole edge of the light into a sliver of u): where the border sample
+            // does not resolve, its density is taken 1e-4 inside, which differs by O(1e-4) of its gradient.
+            const ld e1 = std::min(static_cast<ld>(u.x), top_u), e2 = std::min(static_cast<ld>(u.y), top_u);
+            ld dens = 0, a_in = 0, b_in = 0, fd_err = 0;
+            bool resolved = detail::reference_density(ref, L, p, F.h, e1, e2, dens, a_in, b_in, fd_err) && fd_err <= 1e-3L;
+            if (!resolved) {
+                auto inside = [&](ld v) { return std::min(std::max(v, 1e-4L), top_u - 1e-4L); };
+                resolved = detail::reference_density(ref, L, p, F.h, inside(e1), inside(e2), dens, a_in, b_in, fd_err) &&
+                           fd_err <= 1e-3L;
+            }
+            if (resolved) {
                 const ld e = detail::rel_err(pdf, dens);
                 if (e > 1e-2L) ++rep.pdf_off_1e2;
                 if (pdf > 2 * dens || 2 * pdf < dens) ++rep.pdf_off_2x;
-                if (std::max(std::abs(a - ar), std::abs(b - br)) > 1e-3L * size) ++rep.map_off_1e3;
             } else {
                 ++rep.reference_invalid;
             }
