@@ -96,8 +96,8 @@ bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b) {
 /// point on the light (p_w = d^2 / (cos theta' |d(a,b)/du|)) or the direction
 /// (p_w = 1 / |dw/du1 x dw/du2|). The point map is near-linear for area-like samplers, the
 /// direction map for solid-angle samplers (whose point map is violently non-linear under a
-/// grazing point); each is taken at two steps, Richardson-extrapolated, and the one with the
-/// smaller error estimate is returned, that estimate in `fd_error`. False if not evaluable.
+/// grazing point); each is taken at three steps and Richardson-extrapolated, and the one whose
+/// extrapolations agree best is returned, their disagreement in `fd_error`. False if not evaluable.
 template <class R>
 bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_p, ld u1, ld u2, ld& density,
                        ld& a0, ld& b0, ld& fd_error) {
@@ -129,9 +129,9 @@ bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_
              vec3<ld>{one(w0.x, f1.w.x, f2.w.x), one(w0.y, f1.w.y, f2.w.y), one(w0.z, f1.w.z, f2.w.z)}};
         return true;
     };
-    ld est[2][2];  // [mode][step]
-    for (int k = 0; k < 2; ++k) {
-        const ld step = k == 0 ? 1e-5L : 2.5e-6L;
+    ld est[2][3];  // [mode][step]
+    for (int k = 0; k < 3; ++k) {
+        const ld step = 1e-5L / (k == 0 ? 1 : k == 1 ? 4 : 16);
         pt du, dv;
         if (!deriv(0, step, du) || !deriv(1, step, dv)) return false;
         const ld jac = std::abs(du.a * dv.b - dv.a * du.b);
@@ -140,13 +140,15 @@ bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_
     }
     ld best_err = std::numeric_limits<ld>::infinity();
     for (int m = 0; m < 2; ++m) {
-        if (!std::isfinite(est[m][1]) || !(est[m][1] > 0)) continue;
-        // both differences are second order: Richardson-extrapolate the steps s and s/4
-        const ld extrapolated = (16 * est[m][1] - est[m][0]) / 15;
-        const ld e = std::abs(est[m][1] - est[m][0]) / (15 * est[m][1]);
-        if (e < best_err && extrapolated > 0) {
+        // the differences are second order: Richardson-extrapolate two pairs of steps, and trust
+        // the result only as far as the two extrapolations agree (a map that is not smooth at u,
+        // e.g. singular at the border of [0,1)^2, fails this instead of converging falsely)
+        const ld r01 = (16 * est[m][1] - est[m][0]) / 15, r12 = (16 * est[m][2] - est[m][1]) / 15;
+        if (!std::isfinite(r12) || !(r12 > 0) || !std::isfinite(r01)) continue;
+        const ld e = std::abs(r12 - r01) / r12;
+        if (e < best_err) {
             best_err = e;
-            density = extrapolated;
+            density = r12;
         }
     }
     fd_error = best_err;
