@@ -76,14 +76,15 @@ void register_simd_area(category c) {
     }
     const std::string name = std::string("area/sample1-simd") + std::to_string(W) + "/" + to_string(c) + "/float";
     items_per_iteration()[name] = static_cast<double>(n * W);
-    benchmark::RegisterBenchmark(name.c_str(), [lights, pts, us, n, W](benchmark::State& state) {
+    const auto items = static_cast<std::int64_t>(n * W);
+    benchmark::RegisterBenchmark(name.c_str(), [lights, pts, us, n, items](benchmark::State& state) {
         for (auto _ : state)
             for (std::size_t i = 0; i < n; ++i) {
                 const area_sampler<P> s(lights[i], pts[i]);
                 const auto ls = s.sample(us[i]);
                 benchmark::DoNotOptimize(ls);
             }
-        state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n * W));
+        state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * items);
     });
 }
 #endif

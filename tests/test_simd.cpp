@@ -63,7 +63,10 @@ TEST_CASE("area sampler and solid angle: packet lanes equal scalar results", "[s
             INFO("lane " << i << " packet " << pdfp[i] << " scalar " << q << " cos " << cos_l);
             REQUIRE(std::abs(pdfp[i] - q) <= 64 * 6e-8f * (1 + 1 / cos_l) * std::abs(q));
             REQUIRE(static_cast<bool>(invp.valid[i]) == static_cast<bool>(ss.invert(ls.wi).valid));
-            REQUIRE(same(omp[i], solid_angle(light, pts[i])));
+            const float om = solid_angle(light, pts[i]);
+            INFO("lane " << i << " solid angle: packet " << omp[i] << " scalar " << om);
+            // the packet's atan2 is std::experimental's, not libm's: a few ulps apart
+            REQUIRE(std::abs(omp[i] - om) <= 4e-6f * om + 1e-30f);
             ++lanes;
             valid_lanes += ls.valid;
         }

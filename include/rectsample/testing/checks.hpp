@@ -322,7 +322,25 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             return d / dist;
         };
         // the integrands peak at the foot of p (width ~h): pre-split the light geometrically there
-        const std::vector<ld> xs = graded_breaks(0, L.lx, -F.x0, F.h), ys = graded_breaks(0, L.ly, -F.y0, F.h);
+        std::vector<ld> xs = graded_breaks(0, L.lx, -F.x0, F.h), ys = graded_breaks(0, L.ly, -F.y0, F.h);
+        // ... and where the receiver's horizon crosses the light's edges, so that a sliver of the
+        // light above the horizon gets cells of its own instead of falling between the nodes
+        {
+            const ld c = dot(L.s - p, nr), ga = dot(L.ux, nr), gb = dot(L.uy, nr);
+            auto add = [](std::vector<ld>& v, ld x, ld hi) {
+                if (std::isfinite(x) && x > 0 && x < hi) v.push_back(x);
+            };
+            if (ga != 0) {
+                add(xs, -c / ga, L.lx);
+                add(xs, -(c + L.ly * gb) / ga, L.lx);
+            }
+            if (gb != 0) {
+                add(ys, -c / gb, L.ly);
+                add(ys, -(c + L.lx * ga) / gb, L.ly);
+            }
+            std::sort(xs.begin(), xs.end());
+            std::sort(ys.begin(), ys.end());
+        }
         for (int f = 0; f < 3; ++f) {
             ld sup = 0;  // largest value of f / pdf met by the quadrature: the bound B for Bernstein
             auto integrand = [&](ld aa, ld bb) -> ld {
