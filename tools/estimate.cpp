@@ -4,7 +4,6 @@
 #include "methods.hpp"
 
 #include <rectsample/analytic.hpp>
-#include <rectsample/stratify.hpp>
 #include <rectsample/testing/rng.hpp>
 
 #include <chrono>
@@ -74,35 +73,29 @@ int main(int argc, char** argv) {
     std::printf("%-16s %16s %12s %12s %12s %12s\n", "method", "mean estimate", "rel. bias", "rel. RMSE", "ns/sample", "vs area");
     double area_ns = 0;
     for (const std::string& name : tools::method_names()) {
-        tools::with_method(name, [&](const auto& adapter) {
-            testing::pcg32 g(static_cast<std::uint64_t>(seed));
-            double sum = 0, sum2 = 0, sink = 0;
-            const auto t0 = std::chrono::steady_clock::now();
-            for (long r = 0; r < repeats; ++r) {
-                const auto s = adapter.template make<float>(rect_cast<float>(lr.value),
-                                                            vec_cast<float>(p), vec_cast<float>(n));
-                double e = 0;
-                auto add = [&](const light_sample<float>& ls, float w) {
-                    if (ls.valid) e += w * std::max(0.0f, dot(ls.wi, vec_cast<float>(n))) / ls.pdf;
-                };
-                if (square) sample_stratified(s, side, side, [&] { return vec2<float>{g.next_float(), g.next_float()}; }, add);
-                else
-                    for (long k = 0; k < samples; ++k) add(s.sample(vec2<float>{g.next_float(), g.next_float()}), 1.0f / static_cast<float>(samples));
-                sum += e;
-                sum2 += e * e;
-                sink += e;
-            }
-            const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
-                              static_cast<double>(repeats * samples);
-            if (name == "area") area_ns = ns;
-            const double mean = sum / static_cast<double>(repeats);
-            const double ex_d = static_cast<double>(exact);
-            const double mse = sum2 / static_cast<double>(repeats) - 2 * mean * ex_d + ex_d * ex_d;
-            std::printf("%-16s %16.9g %12.3e %12.3e %12.1f %11.2fx\n", name.c_str(), mean, ex_d > 0 ? mean / ex_d - 1 : mean,
-                        ex_d > 0 ? std::sqrt(std::max(0.0, mse)) / ex_d : std::sqrt(std::max(0.0, mse)), ns,
-                        area_ns > 0 ? ns / area_ns : 0.0);
-            if (sink == -1) std::puts("");
-        });
+        testing::pcg32 g(static_cast<std::uint64_t>(seed));
+        auto next = [&] { return vec2<float>{g.next_float(), g.next_float()}; };
+        const vec3<float> nf = vec_cast<float>(n);
+        auto cosine = [&](const vec3<float>& w) { return std::max(0.0f, dot(w, nf)); };
+        const rect<float> lf = rect_cast<float>(lr.value);
+        const vec3<float> pf = vec_cast<float>(p);
+        double sum = 0, sum2 = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (long r = 0; r < repeats; ++r) {
+            double e = 0;
+            tools::estimate(name, lf, pf, nf, static_cast<int>(samples), cosine, next, e);
+            sum += e;
+            sum2 += e * e;
+        }
+        const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+                          static_cast<double>(repeats * samples);
+        if (name == "area") area_ns = ns;
+        const double mean = sum / static_cast<double>(repeats);
+        const double ex_d = static_cast<double>(exact);
+        const double mse = sum2 / static_cast<double>(repeats) - 2 * mean * ex_d + ex_d * ex_d;
+        std::printf("%-16s %16.9g %12.3e %12.3e %12.1f %11.2fx\n", name.c_str(), mean, ex_d > 0 ? mean / ex_d - 1 : mean,
+                    ex_d > 0 ? std::sqrt(std::max(0.0, mse)) / ex_d : std::sqrt(std::max(0.0, mse)), ns,
+                    area_ns > 0 ? ns / area_ns : 0.0);
     }
     return 0;
 }
