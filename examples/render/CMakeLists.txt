@@ -1,0 +1,66 @@
+# rectsample-render: the example glTF direct-lighting renderer (issue 5).
+#
+# Finds its own dependencies; when one is missing it prints one status line and
+# returns without failing, so the library and its tests still build everywhere.
+# Expects the target rectsample::rectsample to exist (the top-level project).
+
+find_package(TinyGLTF CONFIG QUIET)
+find_package(embree 3 CONFIG QUIET)
+find_package(TBB CONFIG QUIET)
+find_package(OpenImageIO 2.4 CONFIG QUIET)
+
+set(_rsr_missing "")
+if(NOT TinyGLTF_FOUND)
+  list(APPEND _rsr_missing "tinygltf")
+endif()
+if(NOT embree_FOUND)
+  list(APPEND _rsr_missing "embree 3")
+endif()
+if(NOT TBB_FOUND)
+  list(APPEND _rsr_missing "oneTBB")
+endif()
+if(NOT OpenImageIO_FOUND)
+  list(APPEND _rsr_missing "OpenImageIO")
+endif()
+if(NOT TARGET rectsample::rectsample)
+  list(APPEND _rsr_missing "target rectsample::rectsample")
+endif()
+if(_rsr_missing)
+  string(REPLACE ";" ", " _rsr_missing "${_rsr_missing}")
+  message(STATUS "rectsample-render: not built (missing: ${_rsr_missing})")
+  return()
+endif()
+
+# Debian's OpenImageIO target lists /usr/include/opencv4, which may not exist:
+# drop include directories that do not exist so that CMake does not refuse the target.
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+  if(_dirs)
+    set(_kept "")
+    foreach(_d IN LISTS _dirs)
+      if(_d MATCHES "^\\$<" OR EXISTS "${_d}")
+        list(APPEND _kept "${_d}")
+      endif()
+    endforeach()
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_kept}")
+  endif()
+endforeach()
+
+add_executable(rectsample-render
+  main.cpp
+  scene.cpp
+  render.cpp
+  image_io.cpp)
+target_compile_features(rectsample-render PRIVATE cxx_std_17)
+target_link_libraries(rectsample-render PRIVATE
+  rectsample::rectsample TinyGLTF::TinyGLTF embree TBB::tbb OpenImageIO::OpenImageIO)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(rectsample-render PRIVATE -Wall -Wextra)
+endif()
+
+# test helper: compares images (agreement within noise, bitwise identity)
+add_executable(rectsample-render-compare tests/compare.cpp)
+target_compile_features(rectsample-render-compare PRIVATE cxx_std_17)
+target_link_libraries(rectsample-render-compare PRIVATE OpenImageIO::OpenImageIO)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/tests.cmake)

@@ -1,0 +1,172 @@
+// rectsample-render: every sampling method the renderer can use, in one place.
+//
+// A method is a small struct naming the library's sampler and two policies:
+//   make : how to build the sampler for one light and one shading point,
+//   draw : how to draw the nx x ny samples and their estimator weights
+//          (the estimate is sum over samples of f(sample) * weight).
+// The shading loop (render.cpp) is a template over the method, so adding a method
+// is one line here (its struct) plus one line in `dispatch`. Methods whose header
+// has not landed in the library yet are listed in `pending_methods` with a reason:
+// asking for them is a clear error, not a silent fallback.
+#pragma once
+
+#include <rectsample/area.hpp>
+#include <rectsample/light_sample.hpp>
+#include <rectsample/rect.hpp>
+#include <rectsample/stratify.hpp>
+
+#if __has_include(<rectsample/sr.hpp>)
+#include <rectsample/sr.hpp>
+#define RSR_HAVE_SR 1
+#endif
+#if __has_include(<rectsample/sr_cosine.hpp>)
+#include <rectsample/sr_cosine.hpp>
+#define RSR_HAVE_SR_COS 1
+#endif
+#if __has_include(<rectsample/as.hpp>)
+#include <rectsample/as.hpp>
+#define RSR_HAVE_AS 1
+#endif
+#if __has_include(<rectsample/aa.hpp>)
+#include <rectsample/aa.hpp>
+#define RSR_HAVE_AA 1
+#endif
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace rsr::methods {
+
+using T = float;
+using rect_t = rectsample::rect<T>;
+using vec3_t = rectsample::vec3<T>;
+using vec2_t = rectsample::vec2<T>;
+using sample_t = rectsample::light_sample<T>;
+
+// --- make policies: (light, shading point p, receiver normal n, strata nx, ny) -> sampler
+template <class S>
+struct make_p {  // S(light, p)
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p); }
+};
+template <class S>
+struct make_p_params {  // S(light, p, params{}) with default parameters
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p, {}); }
+};
+template <class S>
+struct make_p_normal {  // S(light, p, receiver normal)
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int, int) { return S(l, p, n); }
+};
+template <class S>
+struct make_p_grid {  // S(light, p, nx, ny): samplers that stratify natively
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) { return S(l, p, nx, ny); }
+};
+template <class S>
+struct make_p_count {  // S(light, p, n): samplers set up for n samples
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) { return S(l, p, nx * ny); }
+};
+
+// --- draw policies: call f(sample, weight) for each of the nx * ny samples; next() gives jitter in [0,1)^2
+/// sample(u) on jittered strata of the unit square: weight 1 / (N pdf).
+struct draw_stratified {
+    template <class S, class Next, class F>
+    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
+        rectsample::sample_stratified(s, nx, ny, next, [&](const sample_t& ls, T w) {
+            if (ls.valid) f(ls, w / ls.pdf);
+        });
+    }
+};
+/// sample(i, j, xi) -> light_sample (the method stratifies itself): weight 1 / (N pdf).
+struct draw_indexed {
+    template <class S, class Next, class F>
+    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
+        const T inv_n = T(1) / T(nx * ny);
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const sample_t ls = s.sample(i, j, next());
+                if (ls.valid) f(ls, inv_n / ls.pdf);
+            }
+    }
+};
+/// sample(i, j, xi) -> {light_sample ls; T weight}: the method gives its own estimator weight.
+struct draw_weighted {
+    template <class S, class Next, class F>
+    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const auto r = s.sample(i, j, next());
+                if (r.ls.valid) f(r.ls, r.weight);
+            }
+    }
+};
+
+template <class S, template <class> class Make, class Draw>
+struct method {
+    using sampler = S;
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int nx, int ny) {
+        return Make<S>::make(l, p, n, nx, ny);
+    }
+    template <class Next, class F>
+    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) { Draw::draw(s, nx, ny, next, f); }
+};
+
+// --- the methods: one line each ----------------------------------------------------------
+struct area_method : method<rectsample::area_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "area"; };
+#ifdef RSR_HAVE_SR
+struct sr_method : method<rectsample::sr_sampler<T>, make_p_params, draw_stratified> { static constexpr const char* name = "sr"; };
+#endif
+#ifdef RSR_HAVE_SR_COS
+struct sr_cos_method : method<rectsample::sr_cos_sampler<T>, make_p_normal, draw_stratified> { static constexpr const char* name = "sr-cos"; };
+#endif
+#ifdef RSR_HAVE_AS
+struct as_method : method<rectsample::as_sampler<T>, make_p_grid, draw_indexed> { static constexpr const char* name = "as"; };
+struct as_progressive_method : method<rectsample::as_progressive_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "as-progressive"; };
+#endif
+#ifdef RSR_HAVE_AA
+struct aa_method : method<rectsample::aa_sampler<T>, make_p_count, draw_weighted> { static constexpr const char* name = "aa"; };
+#endif
+
+template <class M>
+struct tag {
+    using type = M;
+};
+
+/// Call f(tag<M>{}) for the method called `name`; false if there is none.
+template <class F>
+bool dispatch(const std::string& name, F&& f) {
+    if (name == area_method::name) return f(tag<area_method>{}), true;
+#ifdef RSR_HAVE_SR
+    if (name == sr_method::name) return f(tag<sr_method>{}), true;
+#endif
+#ifdef RSR_HAVE_SR_COS
+    if (name == sr_cos_method::name) return f(tag<sr_cos_method>{}), true;
+#endif
+#ifdef RSR_HAVE_AS
+    if (name == as_method::name) return f(tag<as_method>{}), true;
+    if (name == as_progressive_method::name) return f(tag<as_progressive_method>{}), true;
+#endif
+#ifdef RSR_HAVE_AA
+    if (name == aa_method::name) return f(tag<aa_method>{}), true;
+#endif
+    return false;
+}
+
+/// Every method name of issue 5, in the order of --help.
+inline const std::vector<std::string>& all_names() {
+    static const std::vector<std::string> n{"area", "aa", "aa-memo", "as", "as-progressive", "sr", "sr-nofix", "sr-cos"};
+    return n;
+}
+
+/// Why a known method cannot be used by this build ("" if it can).
+inline std::string unavailable_reason(const std::string& name) {
+    if (dispatch(name, [](auto) {})) return "";
+    if (name == "aa") return "needs rectsample/aa.hpp, which is not in the library yet";
+    if (name == "aa-memo") return "needs rectsample/aa.hpp's memo variant, which is not in the library yet";
+    if (name == "as" || name == "as-progressive") return "needs rectsample/as.hpp, which is not in the library yet";
+    if (name == "sr") return "needs rectsample/sr.hpp, which is not in the library yet";
+    if (name == "sr-cos") return "needs rectsample/sr_cosine.hpp, which is not in the library yet";
+    if (name == "sr-nofix") return "needs rectsample/sr.hpp's option to disable the small-area fix (not in the library yet)";
+    return "unknown method";
+}
+
+}  // namespace rsr::methods

@@ -1,0 +1,533 @@
+// rectsample-render: the direct-lighting integrator.
+//
+// One Embree BVH (one commit), oneTBB over 16x16 tiles, a random sequence per pixel
+// that depends only on (seed, pixel), so images do not depend on threads or scheduling.
+// For each camera sample: first hit -> emitted radiance if it is an emitter's front ->
+// for each rectangle light that can contribute, N samples from the chosen method ->
+// shadow rays (in packets of 16) only for samples with a non-zero contribution.
+#include "render.hpp"
+
+#include "methods.hpp"
+
+#include <rectsample/analytic.hpp>
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#if defined(__x86_64__) || defined(_M_X64)
+#include <x86intrin.h>
+#define RSR_HAVE_TSC 1
+#endif
+
+namespace rsr {
+
+namespace {
+
+constexpr float pi = 3.14159265358979323846f;
+using clock_type = std::chrono::steady_clock;
+
+inline std::uint64_t ticks() {
+#ifdef RSR_HAVE_TSC
+    return __rdtsc();
+#else
+    return static_cast<std::uint64_t>(clock_type::now().time_since_epoch().count());
+#endif
+}
+
+// ---------------------------------------------------------------------------
+/// PCG32 (O'Neill 2014): the per-pixel random sequence.
+struct pcg32 {
+    std::uint64_t state, inc;
+    static std::uint64_t mix(std::uint64_t z) {  // splitmix64 finaliser
+        z += 0x9e3779b97f4a7c15ull;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    pcg32(std::uint64_t seed, std::uint64_t pixel, std::uint64_t stream) {
+        inc = (mix(stream * 0x632be59bd9b4e019ull ^ pixel) << 1) | 1u;
+        state = mix(seed ^ mix(pixel + 0x1234567ull * stream));
+        next();
+    }
+    std::uint32_t next() {
+        const std::uint64_t old = state;
+        state = old * 6364136223846793005ull + inc;
+        const auto x = static_cast<std::uint32_t>(((old >> 18u) ^ old) >> 27u);
+        const auto r = static_cast<std::uint32_t>(old >> 59u);
+        return (x >> r) | (x << ((32u - r) & 31u));
+    }
+    float uniform() { return static_cast<float>(next() >> 8) * 0x1p-24f; }  // [0, 1)
+    v2 uniform2() {
+        const float a = uniform();
+        return {a, uniform()};
+    }
+};
+
+// ---------------------------------------------------------------------------
+struct embree_scene {
+    RTCDevice device = nullptr;
+    RTCScene rtc = nullptr;
+    explicit embree_scene(const scene& s) {
+        device = rtcNewDevice(nullptr);
+        if (!device) throw std::runtime_error("embree: cannot create a device");
+        rtcSetDeviceErrorFunction(
+            device, [](void*, RTCError code, const char* msg) { std::fprintf(stderr, "embree error %d: %s\n", int(code), msg); },
+            nullptr);
+        rtc = rtcNewScene(device);
+        rtcSetSceneBuildQuality(rtc, RTC_BUILD_QUALITY_MEDIUM);
+        RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), s.positions.size()));
+        auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                  3 * sizeof(unsigned), s.triangles.size()));
+        if (!vb || !ib) throw std::runtime_error("embree: cannot allocate the geometry buffers");
+        for (size_t i = 0; i < s.positions.size(); ++i) {
+            vb[3 * i] = s.positions[i].x;
+            vb[3 * i + 1] = s.positions[i].y;
+            vb[3 * i + 2] = s.positions[i].z;
+        }
+        for (size_t i = 0; i < s.triangles.size(); ++i)
+            for (int k = 0; k < 3; ++k) ib[3 * i + static_cast<size_t>(k)] = s.triangles[i].v[k];
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(rtc, g);
+        rtcReleaseGeometry(g);
+        rtcCommitScene(rtc);
+        if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("embree: scene build failed");
+    }
+    ~embree_scene() {
+        if (rtc) rtcReleaseScene(rtc);
+        if (device) rtcReleaseDevice(device);
+    }
+    embree_scene(const embree_scene&) = delete;
+    embree_scene& operator=(const embree_scene&) = delete;
+};
+
+struct thread_stats {
+    std::uint64_t camera_rays = 0, shadow_rays = 0, bsdf_rays = 0, shading_points = 0, light_samples = 0,
+                  lights_culled = 0;
+    std::uint64_t sampling_ticks = 0, tracing_ticks = 0;
+};
+
+/// Up to 16 shadow rays from one shading point, traced with rtcOccluded16.
+struct alignas(64) shadow_packet {
+    RTCRay16 ray;
+    int valid[16];
+    v3 contribution[16];
+    int n = 0;
+};
+
+struct hit_info {
+    v3 p, ng, ns;  ///< position, geometric and shading normals, both facing the incoming ray's origin
+    const triangle* tri;
+    const material* mat;
+    v3 albedo;
+    bool front;  ///< the ray hit the triangle's front face (glTF counter-clockwise winding)
+};
+
+v3 cosine_hemisphere(const v3& n, v2 u) {
+    const float r = std::sqrt(u.x), phi = 2.f * pi * u.y;
+    const float x = r * std::cos(phi), y = r * std::sin(phi), z = std::sqrt(std::max(0.f, 1.f - u.x));
+    // Duff et al. 2017 branchless orthonormal basis
+    const float sign = std::copysign(1.f, n.z);
+    const float a = -1.f / (sign + n.z), b = n.x * n.y * a;
+    const v3 t{1.f + sign * n.x * n.x * a, sign * b, -sign * n.x};
+    const v3 bt{b, sign + n.y * n.y * a, -n.y};
+    return t * x + bt * y + n * z;
+}
+
+struct integrator_base {
+    const scene& s;
+    const render_options& opt;
+    RTCScene rtc;
+    int nx, ny;       ///< light-sample strata
+    float eps;        ///< ray offset, relative to the scene's size
+    camera cam;
+    float tan_y, tan_x;
+
+    integrator_base(const scene& sc, const render_options& o, RTCScene r, const camera& c)
+        : s(sc), opt(o), rtc(r), cam(c) {
+        const v3 ext = s.bounds_max - s.bounds_min;
+        const float size = std::max({max_comp(ext), std::abs(max_comp(s.bounds_max)), std::abs(max_comp(s.bounds_min * -1.f)), 1e-6f});
+        eps = 2e-5f * size;
+        nx = std::max(1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(o.light_samples)))));
+        while (o.light_samples % nx != 0) --nx;
+        ny = o.light_samples / nx;
+        const float aspect = cam.aspect > 0.f ? cam.aspect : float(o.width) / float(o.height);
+        tan_y = std::tan(cam.yfov * 0.5f);
+        tan_x = tan_y * aspect;
+    }
+
+    bool intersect(const v3& org, const v3& dir, float tfar, hit_info& h, thread_stats& st) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh;
+        rh.ray.org_x = org.x;
+        rh.ray.org_y = org.y;
+        rh.ray.org_z = org.z;
+        rh.ray.dir_x = dir.x;
+        rh.ray.dir_y = dir.y;
+        rh.ray.dir_z = dir.z;
+        rh.ray.tnear = 0.f;
+        rh.ray.tfar = tfar;
+        rh.ray.time = 0.f;
+        rh.ray.mask = 0xffffffffu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        const std::uint64_t t0 = ticks();
+        rtcIntersect1(rtc, &ctx, &rh);
+        st.tracing_ticks += ticks() - t0;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+        const triangle& tri = s.triangles[rh.hit.primID];
+        const v3 a = s.positions[tri.v[0]], b = s.positions[tri.v[1]], c = s.positions[tri.v[2]];
+        const float u = rh.hit.u, v = rh.hit.v, w = 1.f - u - v;
+        h.p = a * w + b * u + c * v;
+        v3 ng = rectsample::cross(b - a, c - a);
+        const float lg = rectsample::length(ng);
+        ng = lg > 0.f ? ng / lg : v3{0.f, 0.f, 1.f};
+        h.front = rectsample::dot(ng, dir) < 0.f;
+        if (!h.front) ng = -ng;
+        h.ng = ng;
+        const v3 na = s.normals[tri.v[0]], nb = s.normals[tri.v[1]], nc = s.normals[tri.v[2]];
+        v3 ns = na * w + nb * u + nc * v;
+        const float ls = rectsample::length(ns);
+        if (ls > 1e-6f && std::isfinite(ls)) {
+            ns = ns / ls;
+            if (rectsample::dot(ns, ng) < 0.f) ns = -ns;
+        } else {
+            ns = ng;
+        }
+        h.ns = ns;
+        h.tri = &tri;
+        h.mat = &s.materials[static_cast<size_t>(tri.material)];
+        h.albedo = h.mat->base_color;
+        if (h.mat->base_texture >= 0) {
+            const auto& uvs = h.mat->base_texcoord == 1 ? s.uv1 : s.uv0;
+            const v2 ta = uvs[tri.v[0]], tb = uvs[tri.v[1]], tc = uvs[tri.v[2]];
+            const v2 uv{ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
+            h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(uv));
+        }
+        return true;
+    }
+
+    /// Emitted radiance seen along a ray that hit h (front faces, or both for double-sided).
+    v3 emitted(const hit_info& h) const {
+        if (is_black(h.mat->emission)) return {0.f, 0.f, 0.f};
+        if (!h.front && !h.mat->double_sided) return {0.f, 0.f, 0.f};
+        return h.mat->emission;
+    }
+
+    /// Can light k contribute at h at all? (front side of a one-sided light, some corner above the tangent plane)
+    bool may_contribute(const rect_light& L, const hit_info& h) const {
+        const auto& r = L.shape;
+        if (!r.two_sided && !(rectsample::dot(h.p - r.s, r.n) > 0.f)) return false;  // facing away / behind
+        for (int i = 0; i < 4; ++i)
+            if (rectsample::dot(r.corner(i) - h.p, h.ng) > 0.f) return true;
+        return false;  // entirely behind the receiver
+    }
+
+    void flush(shadow_packet& pk, v3& acc, thread_stats& st) const {
+        if (pk.n == 0) return;
+        for (int k = pk.n; k < 16; ++k) pk.valid[k] = 0;
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        const std::uint64_t t0 = ticks();
+        rtcOccluded16(pk.valid, rtc, &ctx, &pk.ray);
+        st.tracing_ticks += ticks() - t0;
+        st.shadow_rays += static_cast<std::uint64_t>(pk.n);
+        for (int k = 0; k < pk.n; ++k)
+            if (pk.ray.tfar[k] >= 0.f) acc = acc + pk.contribution[k];
+        pk.n = 0;
+    }
+
+    void push(shadow_packet& pk, const v3& org, const v3& dir, float tfar, const v3& c, v3& acc, thread_stats& st) const {
+        const int k = pk.n;
+        pk.ray.org_x[k] = org.x;
+        pk.ray.org_y[k] = org.y;
+        pk.ray.org_z[k] = org.z;
+        pk.ray.dir_x[k] = dir.x;
+        pk.ray.dir_y[k] = dir.y;
+        pk.ray.dir_z[k] = dir.z;
+        pk.ray.tnear[k] = 0.f;
+        pk.ray.tfar[k] = tfar;
+        pk.ray.time[k] = 0.f;
+        pk.ray.mask[k] = 0xffffffffu;
+        pk.ray.id[k] = static_cast<unsigned>(k);
+        pk.ray.flags[k] = 0;
+        pk.valid[k] = -1;
+        pk.contribution[k] = c;
+        if (++pk.n == 16) {
+            const std::uint64_t t1 = ticks();
+            flush(pk, acc, st);
+            st.sampling_ticks -= ticks() - t1;  // flushing is tracing, not sampling
+        }
+    }
+
+    v3 camera_dir(int x, int y, v2 j) const {
+        const float sx = (2.f * (float(x) + j.x) / float(opt.width) - 1.f) * tan_x;
+        const float sy = (1.f - 2.f * (float(y) + j.y) / float(opt.height)) * tan_y;
+        return rectsample::normalize(cam.forward + cam.right * sx + cam.up * sy);
+    }
+};
+
+template <class M>
+struct integrator : integrator_base {
+    using sampler = typename M::sampler;
+    using integrator_base::integrator_base;
+
+    struct scratch {
+        std::vector<sampler> samplers;
+        std::vector<int> sampler_of_light;
+        shadow_packet packet;
+    };
+
+    /// Direct lighting at h (reflected towards the camera), light sampling + optional MIS.
+    v3 direct(const hit_info& h, pcg32& rng, scratch& sc, thread_stats& st) const {
+        v3 acc{0.f, 0.f, 0.f};
+        if (is_black(h.albedo)) return acc;
+        const v3 f = h.albedo * (1.f / pi);  // Lambertian BRDF
+        const v3 org = h.p + h.ng * eps;
+        const float n_light = float(opt.light_samples);
+        std::uint64_t t0 = ticks();
+        sc.samplers.clear();
+        for (size_t k = 0; k < s.lights.size(); ++k) {
+            sc.sampler_of_light[k] = -1;
+            const rect_light& L = s.lights[k];
+            if (!may_contribute(L, h)) {
+                ++st.lights_culled;
+                continue;
+            }
+            const sampler smp = M::make(L.shape, h.p, h.ns, nx, ny);
+            if (!smp.valid()) {
+                ++st.lights_culled;
+                continue;
+            }
+            sc.sampler_of_light[k] = static_cast<int>(sc.samplers.size());
+            sc.samplers.push_back(smp);
+            const v3 fl = mul(f, L.radiance);
+            M::draw(smp, nx, ny, [&]() { return rng.uniform2(); },
+                    [&](const methods::sample_t& ls, float weight) {
+                        ++st.light_samples;
+                        const float cs = rectsample::dot(h.ns, ls.wi), cg = rectsample::dot(h.ng, ls.wi);
+                        if (!(cs > 0.f) || !(cg > 0.f)) return;
+                        float w = weight * cs;
+                        if (opt.mis) {
+                            const float pb = cs / pi, pl = n_light * ls.pdf;
+                            w *= pl / (pl + pb);
+                        }
+                        if (!(w > 0.f) || !std::isfinite(w)) return;
+                        const float tfar = ls.distance - 2.f * eps;
+                        if (!(tfar > 0.f)) return;
+                        push(sc.packet, org, ls.wi, tfar, fl * w, acc, st);
+                    });
+        }
+        st.sampling_ticks += ticks() - t0;
+        flush(sc.packet, acc, st);
+        if (opt.mis) {
+            const v3 wi = cosine_hemisphere(h.ns, rng.uniform2());
+            const float cs = rectsample::dot(h.ns, wi);
+            if (cs > 0.f && rectsample::dot(h.ng, wi) > 0.f) {
+                ++st.bsdf_rays;
+                hit_info e;
+                if (intersect(org, wi, std::numeric_limits<float>::infinity(), e, st)) {
+                    const v3 le = emitted(e);
+                    if (!is_black(le)) {
+                        const float pb = cs / pi;
+                        float w = 1.f;
+                        const int li = e.tri->light;
+                        if (li >= 0 && sc.sampler_of_light[static_cast<size_t>(li)] >= 0) {
+                            t0 = ticks();
+                            const float pl = sc.samplers[static_cast<size_t>(sc.sampler_of_light[static_cast<size_t>(li)])].pdf(wi);
+                            st.sampling_ticks += ticks() - t0;
+                            w = pb / (pb + n_light * pl);
+                        }
+                        acc = acc + mul(f, le) * (w * cs / pb);
+                    }
+                }
+            }
+        }
+        return acc;
+    }
+};
+
+/// The reference: unoccluded direct lighting from analytic.hpp (projected solid angle).
+struct reference_integrator : integrator_base {
+    using integrator_base::integrator_base;
+    struct scratch {};
+    v3 direct(const hit_info& h, pcg32&, scratch&, thread_stats&) const {
+        v3 acc{0.f, 0.f, 0.f};
+        for (const rect_light& L : s.lights) {
+            const auto r = rectsample::rect_cast<double>(L.shape);
+            const rectsample::vec3<double> p{h.p.x, h.p.y, h.p.z}, n{h.ns.x, h.ns.y, h.ns.z};
+            const double psa = rectsample::projected_solid_angle(r, p, n);
+            acc = acc + mul(h.albedo, L.radiance) * static_cast<float>(psa / 3.14159265358979323846);
+        }
+        return acc;
+    }
+};
+
+template <class I>
+image run(const scene& s, const render_options& opt, const embree_scene& es, const camera& cam, render_stats& out) {
+    const I in(s, opt, es.rtc, cam);
+    image img;
+    img.width = opt.width;
+    img.height = opt.height;
+    const size_t npix = static_cast<size_t>(opt.width) * static_cast<size_t>(opt.height);
+    img.rgb.assign(npix * 3, 0.f);
+    img.stderr_rgb.assign(npix * 3, 0.f);
+    tbb::enumerable_thread_specific<thread_stats> tstats;
+    tbb::enumerable_thread_specific<typename I::scratch> tscratch([&]() {
+        typename I::scratch sc{};
+        if constexpr (!std::is_same<I, reference_integrator>::value) {
+            sc.sampler_of_light.assign(s.lights.size(), -1);
+            sc.samplers.reserve(s.lights.size());
+        }
+        return sc;
+    });
+    constexpr int tile = 16;
+    const int tiles_x = (opt.width + tile - 1) / tile, tiles_y = (opt.height + tile - 1) / tile;
+    std::atomic<int> tiles_done{0};
+    std::atomic<bool> finished{false};
+    const auto start = clock_type::now();
+    const std::uint64_t tick0 = ticks();
+
+    std::mutex mu;
+    std::condition_variable cv;
+    std::thread bar;
+    if (opt.progress) {
+        bar = std::thread([&]() {
+            const int total = tiles_x * tiles_y;
+            bool shown = false;
+            std::unique_lock<std::mutex> lock(mu);
+            while (!finished.load()) {
+                cv.wait_for(lock, std::chrono::milliseconds(200));
+                const double el = std::chrono::duration<double>(clock_type::now() - start).count();
+                if (finished.load() || el < 1.0) continue;
+                const int done = tiles_done.load();
+                const int width = 40, fill = done * width / total;
+                std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %.1f s", fill, "========================================",
+                             width - fill, "", done * 100 / total, el);
+                std::fflush(stderr);
+                shown = true;
+            }
+            if (shown) std::fprintf(stderr, "\r%*s\r", 60, "");
+        });
+    }
+
+    auto body = [&](const tbb::blocked_range2d<int>& r) {
+        thread_stats& st = tstats.local();
+        auto& sc = tscratch.local();
+        for (int ty = r.rows().begin(); ty != r.rows().end(); ++ty)
+            for (int tx = r.cols().begin(); tx != r.cols().end(); ++tx) {
+                for (int y = ty * tile; y < std::min(opt.height, (ty + 1) * tile); ++y)
+                    for (int x = tx * tile; x < std::min(opt.width, (tx + 1) * tile); ++x) {
+                        const std::uint64_t pix = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(opt.width) +
+                                                  static_cast<std::uint64_t>(x);
+                        pcg32 cam_rng(opt.seed, pix, 1), light_rng(opt.seed, pix, 2);
+                        double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+                        for (int k = 0; k < opt.spp; ++k) {
+                            const v3 dir = in.camera_dir(x, y, cam_rng.uniform2());
+                            ++st.camera_rays;
+                            hit_info h;
+                            v3 L{0.f, 0.f, 0.f};
+                            if (in.intersect(cam.position, dir, std::numeric_limits<float>::infinity(), h, st)) {
+                                ++st.shading_points;
+                                L = in.emitted(h) + in.direct(h, light_rng, sc, st);
+                            }
+                            const double c[3] = {L.x, L.y, L.z};
+                            for (int ch = 0; ch < 3; ++ch) {
+                                sum[ch] += c[ch];
+                                sum2[ch] += c[ch] * c[ch];
+                            }
+                        }
+                        const double n = opt.spp;
+                        for (int ch = 0; ch < 3; ++ch) {
+                            const double mean = sum[ch] / n;
+                            const double var = n > 1 ? std::max(0.0, (sum2[ch] - n * mean * mean) / (n - 1)) : 0.0;
+                            img.rgb[pix * 3 + static_cast<size_t>(ch)] = static_cast<float>(mean);
+                            img.stderr_rgb[pix * 3 + static_cast<size_t>(ch)] = static_cast<float>(std::sqrt(var / n));
+                        }
+                    }
+                tiles_done.fetch_add(1);
+            }
+    };
+    const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    arena.execute([&]() { tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1), body); });
+    const double wall = std::chrono::duration<double>(clock_type::now() - start).count();
+    const std::uint64_t tick_span = ticks() - tick0;
+    finished.store(true);
+    if (bar.joinable()) {
+        cv.notify_all();
+        bar.join();
+    }
+    // convert ticks to seconds with the wall clock of the whole loop
+    const double sec_per_tick = tick_span > 0 ? wall / static_cast<double>(tick_span) : 0.0;
+    out.render_s = wall;
+    out.threads = threads;
+    out.thread_s = wall * threads;
+    out.nx = in.nx;
+    out.ny = in.ny;
+    for (const thread_stats& st : tstats) {
+        out.camera_rays += st.camera_rays;
+        out.shadow_rays += st.shadow_rays;
+        out.bsdf_rays += st.bsdf_rays;
+        out.shading_points += st.shading_points;
+        out.light_samples += st.light_samples;
+        out.lights_culled += st.lights_culled;
+        out.light_sampling_s += static_cast<double>(st.sampling_ticks) * sec_per_tick;
+        out.tracing_s += static_cast<double>(st.tracing_ticks) * sec_per_tick;
+    }
+    return img;
+}
+
+}  // namespace
+
+bool is_reference_method(const std::string& name) { return name == "exact-unoccluded"; }
+
+image render(const scene& s, const render_options& opt, render_stats& stats) {
+    if (opt.width <= 0 || opt.height <= 0 || opt.spp <= 0 || opt.light_samples <= 0)
+        throw std::runtime_error("image size, --spp and --light-samples must be positive");
+    camera cam;
+    if (opt.camera >= 0) {
+        if (static_cast<size_t>(opt.camera) >= s.cameras.size())
+            throw std::runtime_error("--camera " + std::to_string(opt.camera) + ": the scene has " +
+                                     std::to_string(s.cameras.size()) + " camera(s)");
+        cam = s.cameras[static_cast<size_t>(opt.camera)];
+    } else if (!s.cameras.empty()) {
+        cam = s.cameras[0];
+    } else {
+        cam = frame_bounds(s, float(opt.width) / float(opt.height));
+    }
+    const auto t0 = clock_type::now();
+    const embree_scene es(s);
+    stats.setup_s = std::chrono::duration<double>(clock_type::now() - t0).count();
+    if (is_reference_method(opt.method)) return run<reference_integrator>(s, opt, es, cam, stats);
+    image img;
+    const bool found = methods::dispatch(opt.method, [&](auto tag) {
+        using M = typename decltype(tag)::type;
+        img = run<integrator<M>>(s, opt, es, cam, stats);
+    });
+    if (!found) {
+        const std::string why = methods::unavailable_reason(opt.method);
+        throw std::runtime_error("--method " + opt.method + ": " + why);
+    }
+    return img;
+}
+
+}  // namespace rsr

@@ -1,0 +1,715 @@
+// rectsample-render: glTF 2.0 loading (tinygltf) into the flattened world-space scene.
+//
+// Everything that can be wrong with an input file is checked here and reported as a
+// scene_error naming the part at fault, so that the renderer never sees NaN geometry,
+// out-of-range indices or reads outside a buffer.
+#include "scene.hpp"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace rsr {
+
+namespace {
+
+using mat4 = std::array<double, 16>;  // column-major, as glTF
+
+mat4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+
+mat4 mul(const mat4& a, const mat4& b) {
+    mat4 r{};
+    for (int c = 0; c < 4; ++c)
+        for (int rr = 0; rr < 4; ++rr) {
+            double s = 0;
+            for (int k = 0; k < 4; ++k) s += a[static_cast<size_t>(k * 4 + rr)] * b[static_cast<size_t>(c * 4 + k)];
+            r[static_cast<size_t>(c * 4 + rr)] = s;
+        }
+    return r;
+}
+
+std::string node_label(const tinygltf::Node& n, int index) {
+    return n.name.empty() ? "node #" + std::to_string(index) : "node '" + n.name + "'";
+}
+
+mat4 local_matrix(const tinygltf::Node& n, int index) {
+    if (n.matrix.size() == 16) {
+        mat4 m;
+        for (size_t i = 0; i < 16; ++i) m[i] = n.matrix[i];
+        return m;
+    }
+    if (!n.matrix.empty()) throw scene_error(node_label(n, index) + ": matrix must have 16 numbers");
+    mat4 t = identity(), r = identity(), s = identity();
+    if (!n.translation.empty()) {
+        if (n.translation.size() != 3) throw scene_error(node_label(n, index) + ": translation must have 3 numbers");
+        t[12] = n.translation[0];
+        t[13] = n.translation[1];
+        t[14] = n.translation[2];
+    }
+    if (!n.rotation.empty()) {
+        if (n.rotation.size() != 4) throw scene_error(node_label(n, index) + ": rotation must have 4 numbers");
+        double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+        const double len = std::sqrt(x * x + y * y + z * z + w * w);
+        if (!(len > 0) || !std::isfinite(len)) throw scene_error(node_label(n, index) + ": invalid rotation quaternion");
+        x /= len, y /= len, z /= len, w /= len;
+        r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
+             2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
+             2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
+             0,                       0,                       0,                       1};
+    }
+    if (!n.scale.empty()) {
+        if (n.scale.size() != 3) throw scene_error(node_label(n, index) + ": scale must have 3 numbers");
+        s[0] = n.scale[0];
+        s[5] = n.scale[1];
+        s[10] = n.scale[2];
+    }
+    return mul(t, mul(r, s));
+}
+
+v3 xform_point(const mat4& m, const v3& p) {
+    return {static_cast<float>(m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12]),
+            static_cast<float>(m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13]),
+            static_cast<float>(m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14])};
+}
+v3 xform_vector(const mat4& m, const v3& p) {
+    return {static_cast<float>(m[0] * p.x + m[4] * p.y + m[8] * p.z),
+            static_cast<float>(m[1] * p.x + m[5] * p.y + m[9] * p.z),
+            static_cast<float>(m[2] * p.x + m[6] * p.y + m[10] * p.z)};
+}
+double det3(const mat4& m) {
+    return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) + m[8] * (m[1] * m[6] - m[5] * m[2]);
+}
+/// Inverse transpose of the upper 3x3 (up to the determinant's magnitude): transforms normals.
+mat4 normal_matrix(const mat4& m) {
+    mat4 r = identity();
+    // cofactor matrix of the 3x3 = det * inverse transpose
+    auto a = [&](int row, int col) { return m[static_cast<size_t>(col * 4 + row)]; };
+    auto set = [&](int row, int col, double v) { r[static_cast<size_t>(col * 4 + row)] = v; };
+    set(0, 0, a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1));
+    set(0, 1, a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2));
+    set(0, 2, a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+    set(1, 0, a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2));
+    set(1, 1, a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0));
+    set(1, 2, a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1));
+    set(2, 0, a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1));
+    set(2, 1, a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2));
+    set(2, 2, a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0));
+    if (det3(m) < 0)
+        for (double& x : r) x = -x;
+    r[15] = 1;
+    return r;
+}
+
+bool finite3(const v3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// ---------------------------------------------------------------------------
+// bounds-checked accessor reads
+struct accessor_view {
+    const unsigned char* data = nullptr;
+    size_t stride = 0, count = 0;
+    int component_type = 0, components = 0;
+    bool normalized = false;
+};
+
+int component_size(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_INT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        default: return 0;
+    }
+}
+
+int type_components(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return 1;
+        case TINYGLTF_TYPE_VEC2: return 2;
+        case TINYGLTF_TYPE_VEC3: return 3;
+        case TINYGLTF_TYPE_VEC4: return 4;
+        default: return 0;
+    }
+}
+
+accessor_view view_accessor(const tinygltf::Model& m, int index, const std::string& what) {
+    if (index < 0 || static_cast<size_t>(index) >= m.accessors.size())
+        throw scene_error(what + ": accessor index " + std::to_string(index) + " out of range (" +
+                          std::to_string(m.accessors.size()) + " accessors)");
+    const tinygltf::Accessor& a = m.accessors[static_cast<size_t>(index)];
+    const std::string name = what + " (accessor #" + std::to_string(index) + ")";
+    if (a.sparse.isSparse) throw scene_error(name + ": sparse accessors are not supported");
+    if (a.bufferView < 0 || static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
+        throw scene_error(name + ": bufferView " + std::to_string(a.bufferView) + " missing or out of range");
+    const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(a.bufferView)];
+    if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= m.buffers.size())
+        throw scene_error(name + ": buffer " + std::to_string(bv.buffer) + " out of range");
+    const tinygltf::Buffer& b = m.buffers[static_cast<size_t>(bv.buffer)];
+    const int csize = component_size(a.componentType), ncomp = type_components(a.type);
+    if (csize == 0 || ncomp == 0) throw scene_error(name + ": unsupported component type or element type");
+    const std::uint64_t elem = static_cast<std::uint64_t>(csize) * static_cast<std::uint64_t>(ncomp);
+    const std::uint64_t stride = bv.byteStride ? static_cast<std::uint64_t>(bv.byteStride) : elem;
+    if (stride < elem) throw scene_error(name + ": byteStride smaller than the element");
+    const std::uint64_t count = a.count;
+    const std::uint64_t view_end = static_cast<std::uint64_t>(bv.byteOffset) + bv.byteLength;
+    if (view_end > b.data.size())
+        throw scene_error(name + ": bufferView #" + std::to_string(a.bufferView) + " extends past the end of buffer #" +
+                          std::to_string(bv.buffer) + " (" + std::to_string(view_end) + " > " +
+                          std::to_string(b.data.size()) + " bytes)");
+    if (count > 0) {
+        if (count > (std::uint64_t(1) << 40) / stride) throw scene_error(name + ": absurd element count");
+        const std::uint64_t need = static_cast<std::uint64_t>(a.byteOffset) + stride * (count - 1) + elem;
+        if (need > bv.byteLength)
+            throw scene_error(name + ": " + std::to_string(count) + " elements need " + std::to_string(need) +
+                              " bytes but its bufferView has " + std::to_string(bv.byteLength));
+    }
+    accessor_view v;
+    v.data = b.data.data() + bv.byteOffset + a.byteOffset;
+    v.stride = static_cast<size_t>(stride);
+    v.count = static_cast<size_t>(count);
+    v.component_type = a.componentType;
+    v.components = ncomp;
+    v.normalized = a.normalized;
+    return v;
+}
+
+double read_component(const accessor_view& v, size_t i, int c) {
+    const unsigned char* p = v.data + i * v.stride + static_cast<size_t>(c * component_size(v.component_type));
+    switch (v.component_type) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f;
+            std::memcpy(&f, p, 4);
+            return f;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return v.normalized ? p[0] / 255.0 : p[0];
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            const auto x = static_cast<signed char>(p[0]);
+            return v.normalized ? std::max(x / 127.0, -1.0) : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t x;
+            std::memcpy(&x, p, 2);
+            return v.normalized ? x / 65535.0 : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t x;
+            std::memcpy(&x, p, 2);
+            return v.normalized ? std::max(x / 32767.0, -1.0) : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            std::uint32_t x;
+            std::memcpy(&x, p, 4);
+            return x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_INT: {
+            std::int32_t x;
+            std::memcpy(&x, p, 4);
+            return x;
+        }
+        default: return 0;
+    }
+}
+
+std::vector<v3> read_vec3(const tinygltf::Model& m, int index, const std::string& what) {
+    const accessor_view v = view_accessor(m, index, what);
+    if (v.components != 3) throw scene_error(what + ": expected a VEC3 accessor");
+    std::vector<v3> out(v.count);
+    for (size_t i = 0; i < v.count; ++i)
+        out[i] = {static_cast<float>(read_component(v, i, 0)), static_cast<float>(read_component(v, i, 1)),
+                  static_cast<float>(read_component(v, i, 2))};
+    return out;
+}
+
+std::vector<v2> read_vec2(const tinygltf::Model& m, int index, const std::string& what) {
+    const accessor_view v = view_accessor(m, index, what);
+    if (v.components != 2) throw scene_error(what + ": expected a VEC2 accessor");
+    std::vector<v2> out(v.count);
+    for (size_t i = 0; i < v.count; ++i)
+        out[i] = {static_cast<float>(read_component(v, i, 0)), static_cast<float>(read_component(v, i, 1))};
+    return out;
+}
+
+std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int index, const std::string& what) {
+    const accessor_view v = view_accessor(m, index, what);
+    if (v.components != 1 || v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT || v.normalized)
+        throw scene_error(what + ": indices must be unsigned integer scalars");
+    std::vector<std::uint32_t> out(v.count);
+    for (size_t i = 0; i < v.count; ++i) {
+        const double x = read_component(v, i, 0);
+        if (x < 0) throw scene_error(what + ": negative index");
+        out[i] = static_cast<std::uint32_t>(x);
+    }
+    return out;
+}
+
+double number(const tinygltf::Value& v, const char* key, double fallback) {
+    if (!v.IsObject() || !v.Has(key)) return fallback;
+    const tinygltf::Value& x = v.Get(key);
+    return x.IsNumber() ? x.GetNumberAsDouble() : fallback;
+}
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+texture decode_texture(const tinygltf::Image& img, const std::string& what) {
+    if (img.width <= 0 || img.height <= 0 || img.component < 1 || img.component > 4 ||
+        (img.bits != 8 && img.bits != 16))
+        throw scene_error(what + ": image could not be decoded (unsupported format)");
+    const size_t bpc = static_cast<size_t>(img.bits / 8);
+    const size_t n = static_cast<size_t>(img.width) * static_cast<size_t>(img.height);
+    if (img.image.size() < n * static_cast<size_t>(img.component) * bpc) throw scene_error(what + ": image data truncated");
+    texture t;
+    t.width = img.width;
+    t.height = img.height;
+    t.rgb.resize(n * 3);
+    // decode through a 256-entry table for 8-bit images
+    std::array<float, 256> lut{};
+    for (int i = 0; i < 256; ++i) lut[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.f);
+    for (size_t i = 0; i < n; ++i)
+        for (size_t c = 0; c < 3; ++c) {
+            const size_t src = std::min(c, static_cast<size_t>(img.component) - 1);
+            // 1 or 2 components: grey (+ alpha): replicate the grey channel
+            const size_t ch = img.component <= 2 ? 0 : src;
+            const size_t off = (i * static_cast<size_t>(img.component) + ch) * bpc;
+            float v;
+            if (bpc == 1) {
+                v = lut[img.image[off]];
+            } else {
+                std::uint16_t x;
+                std::memcpy(&x, &img.image[off], 2);
+                v = srgb_to_linear(static_cast<float>(x) / 65535.f);
+            }
+            t.rgb[i * 3 + c] = v;
+        }
+    return t;
+}
+
+std::string mesh_label(const tinygltf::Mesh& mesh, int mi, size_t pi) {
+    std::string s = mesh.name.empty() ? "mesh #" + std::to_string(mi) : "mesh '" + mesh.name + "'";
+    return s + " primitive " + std::to_string(pi);
+}
+
+struct loader {
+    const tinygltf::Model& m;
+    const load_options& opt;
+    scene& s;
+    std::map<int, int> texture_of_image;
+    std::vector<int> camera_nodes;
+
+    int texture_for(int tex_index, const std::string& what) {
+        if (tex_index < 0) return -1;
+        if (static_cast<size_t>(tex_index) >= m.textures.size())
+            throw scene_error(what + ": texture index " + std::to_string(tex_index) + " out of range");
+        const int src = m.textures[static_cast<size_t>(tex_index)].source;
+        if (src < 0 || static_cast<size_t>(src) >= m.images.size())
+            throw scene_error(what + ": texture #" + std::to_string(tex_index) + " has no valid image source");
+        auto it = texture_of_image.find(src);
+        if (it != texture_of_image.end()) return it->second;
+        s.textures.push_back(decode_texture(m.images[static_cast<size_t>(src)], what + " image #" + std::to_string(src)));
+        const int id = static_cast<int>(s.textures.size()) - 1;
+        texture_of_image[src] = id;
+        return id;
+    }
+
+    void load_materials() {
+        for (size_t i = 0; i < m.materials.size(); ++i) {
+            const tinygltf::Material& gm = m.materials[i];
+            material mat;
+            mat.name = gm.name.empty() ? "material #" + std::to_string(i) : gm.name;
+            const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
+            if (bc.size() >= 3) mat.base_color = {float(bc[0]), float(bc[1]), float(bc[2])};
+            mat.base_color = vmax3(vmin3(mat.base_color, {1.f, 1.f, 1.f}), {0.f, 0.f, 0.f});
+            mat.base_texture = texture_for(gm.pbrMetallicRoughness.baseColorTexture.index, "material '" + mat.name + "'");
+            mat.base_texcoord = gm.pbrMetallicRoughness.baseColorTexture.texCoord;
+            double strength = 1.0;
+            auto ext = gm.extensions.find("KHR_materials_emissive_strength");
+            if (ext != gm.extensions.end()) strength = number(ext->second, "emissiveStrength", 1.0);
+            if (gm.emissiveFactor.size() == 3)
+                mat.emission = {float(gm.emissiveFactor[0] * strength), float(gm.emissiveFactor[1] * strength),
+                                float(gm.emissiveFactor[2] * strength)};
+            if (!finite3(mat.emission) || !finite3(mat.base_color) || mat.emission.x < 0 || mat.emission.y < 0 ||
+                mat.emission.z < 0)
+                throw scene_error("material '" + mat.name + "': emission or base colour is not finite and >= 0");
+            if (gm.emissiveTexture.index >= 0 && !is_black(mat.emission))
+                s.warnings.push_back("material '" + mat.name +
+                                     "': emissiveTexture ignored (emitters have the constant emissiveFactor x strength)");
+            mat.double_sided = gm.doubleSided;
+            s.materials.push_back(mat);
+        }
+        // default material for primitives without one (glTF: white-ish diffuse)
+        material def;
+        def.name = "(default)";
+        s.materials.push_back(def);
+    }
+
+    void add_light_triangles(const rect_light& L, int light_index) {
+        material mat;
+        mat.name = "(EXT_lights_area " + L.name + ")";
+        mat.base_color = {0.f, 0.f, 0.f};
+        mat.emission = L.radiance;
+        mat.double_sided = L.shape.two_sided;
+        s.materials.push_back(mat);
+        const auto base = static_cast<std::uint32_t>(s.positions.size());
+        for (int i = 0; i < 4; ++i) {
+            s.positions.push_back(L.shape.corner(i));
+            s.normals.push_back(L.shape.n);
+            s.uv0.push_back({0.f, 0.f});
+            s.uv1.push_back({0.f, 0.f});
+        }
+        const auto mi = static_cast<std::int32_t>(s.materials.size() - 1);
+        s.triangles.push_back({{base, base + 1, base + 2}, mi, light_index});
+        s.triangles.push_back({{base, base + 2, base + 3}, mi, light_index});
+    }
+
+    /// Emissive primitive -> rectangle light, or a warning if it is not a rectangle.
+    void emitter(const std::string& label, size_t first_tri, size_t tri_count, int material_index) {
+        const material& mat = s.materials[static_cast<size_t>(material_index)];
+        double area = 0, extent = 0;
+        for (size_t t = first_tri; t < first_tri + tri_count; ++t) {
+            const auto& tr = s.triangles[t];
+            const v3 a = s.positions[tr.v[0]], b = s.positions[tr.v[1]], c = s.positions[tr.v[2]];
+            area += 0.5 * static_cast<double>(rectsample::length(rectsample::cross(b - a, c - a)));
+            extent = std::max({extent, double(rectsample::length(b - a)), double(rectsample::length(c - a))});
+        }
+        if (!(area > 1e-12 * std::max(1.0, extent * extent)))
+            throw scene_error(label + ": emissive geometry has zero area");
+        if (tri_count != 2) {
+            s.warnings.push_back(label + ": emissive but not a rectangle (" + std::to_string(tri_count) +
+                                 " triangles): seen directly, not light-sampled");
+            ++s.emitters_not_rectangles;
+            return;
+        }
+        // the two triangles must share one edge and have 4 distinct corners
+        const float tol = opt.rect_tolerance * static_cast<float>(extent);
+        const auto& A = s.triangles[first_tri];
+        const auto& B = s.triangles[first_tri + 1];
+        auto same = [&](std::uint32_t i, std::uint32_t j) {
+            return rectsample::length(s.positions[i] - s.positions[j]) <= tol;
+        };
+        auto in_b = [&](std::uint32_t i) { return same(i, B.v[0]) || same(i, B.v[1]) || same(i, B.v[2]); };
+        int shared_edge = -1;
+        for (int e = 0; e < 3; ++e)
+            if (in_b(A.v[e]) && in_b(A.v[(e + 1) % 3]) && !in_b(A.v[(e + 2) % 3])) shared_edge = e;
+        int d = -1;
+        for (int k = 0; k < 3; ++k)
+            if (!same(B.v[k], A.v[0]) && !same(B.v[k], A.v[1]) && !same(B.v[k], A.v[2])) d = k;
+        if (shared_edge < 0 || d < 0) {
+            s.warnings.push_back(label + ": emissive triangles do not form a quad: seen directly, not light-sampled");
+            ++s.emitters_not_rectangles;
+            return;
+        }
+        const auto e = static_cast<size_t>(shared_edge);
+        // cycle A[e], d, A[e+1], A[e+2] keeps A's winding (its geometric front face)
+        const v3 c0 = s.positions[A.v[e]], c1 = s.positions[B.v[static_cast<size_t>(d)]],
+                 c2 = s.positions[A.v[(e + 1) % 3]], c3 = s.positions[A.v[(e + 2) % 3]];
+        const rectsample::sidedness sides =
+            mat.double_sided ? rectsample::sidedness::two_sided : rectsample::sidedness::one_sided;
+        const auto r = rectsample::make_rect_from_corners(c0, c1, c2, c3, sides, opt.rect_tolerance);
+        if (r.status == rectsample::rect_status::not_planar || r.status == rectsample::rect_status::degenerate ||
+            r.status == rectsample::rect_status::not_finite)
+            throw scene_error(label + ": emissive quad cannot be a rectangle light: " + r.message());
+        if (!r.ok()) {
+            s.warnings.push_back(label + ": emissive quad is not a rectangle (" + r.message() +
+                                 "): seen directly, not light-sampled");
+            ++s.emitters_not_rectangles;
+            return;
+        }
+        // the rectangle's normal must agree with triangle A's geometric normal
+        const v3 na = rectsample::cross(s.positions[A.v[1]] - s.positions[A.v[0]], s.positions[A.v[2]] - s.positions[A.v[0]]);
+        rect_light L;
+        L.shape = r.value;
+        if (rectsample::dot(na, L.shape.n) < 0) throw scene_error(label + ": internal error: rectangle orientation");
+        L.radiance = mat.emission;
+        L.name = label;
+        const auto li = static_cast<std::int32_t>(s.lights.size());
+        s.lights.push_back(L);
+        s.triangles[first_tri].light = li;
+        s.triangles[first_tri + 1].light = li;
+    }
+
+    void primitive(const tinygltf::Mesh& mesh, int mi, size_t pi, const mat4& world) {
+        const tinygltf::Primitive& p = mesh.primitives[pi];
+        const std::string label = mesh_label(mesh, mi, pi);
+        if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            p.mode != TINYGLTF_MODE_TRIANGLE_FAN && p.mode != -1) {
+            s.warnings.push_back(label + ": points/lines primitive skipped");
+            return;
+        }
+        auto pos_it = p.attributes.find("POSITION");
+        if (pos_it == p.attributes.end()) throw scene_error(label + ": no POSITION attribute");
+        std::vector<v3> pos = read_vec3(m, pos_it->second, label + " POSITION");
+        std::vector<v3> nrm;
+        if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) {
+            nrm = read_vec3(m, it->second, label + " NORMAL");
+            if (nrm.size() != pos.size()) throw scene_error(label + ": NORMAL count differs from POSITION count");
+        }
+        std::vector<v2> uv[2];
+        for (int k = 0; k < 2; ++k)
+            if (auto it = p.attributes.find("TEXCOORD_" + std::to_string(k)); it != p.attributes.end()) {
+                uv[k] = read_vec2(m, it->second, label + " TEXCOORD_" + std::to_string(k));
+                if (uv[k].size() != pos.size()) throw scene_error(label + ": TEXCOORD count differs from POSITION count");
+            }
+        std::vector<std::uint32_t> idx;
+        if (p.indices >= 0) {
+            idx = read_indices(m, p.indices, label + " indices");
+        } else {
+            idx.resize(pos.size());
+            for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
+        }
+        for (std::uint32_t i : idx)
+            if (i >= pos.size())
+                throw scene_error(label + ": index " + std::to_string(i) + " out of range (" + std::to_string(pos.size()) +
+                                  " vertices)");
+        int material_index = p.material;
+        if (material_index < -1 || material_index >= static_cast<int>(m.materials.size()))
+            throw scene_error(label + ": material index " + std::to_string(material_index) + " out of range");
+        if (material_index < 0) material_index = static_cast<int>(m.materials.size());  // the default material
+
+        const mat4 nm = normal_matrix(world);
+        const bool mirrored = det3(world) < 0;
+        const auto base = static_cast<std::uint32_t>(s.positions.size());
+        for (size_t i = 0; i < pos.size(); ++i) {
+            const v3 wp = xform_point(world, pos[i]);
+            if (!finite3(pos[i]) || !finite3(wp))
+                throw scene_error(label + ": vertex " + std::to_string(i) + " has a NaN or infinite position");
+            s.positions.push_back(wp);
+            v3 n{0.f, 0.f, 0.f};
+            if (!nrm.empty() && finite3(nrm[i])) {
+                n = xform_vector(nm, nrm[i]);
+                const float l = rectsample::length(n);
+                n = l > 0.f && std::isfinite(l) ? n / l : v3{0.f, 0.f, 0.f};
+            }
+            s.normals.push_back(n);
+            s.uv0.push_back(uv[0].empty() ? v2{0.f, 0.f} : uv[0][i]);
+            s.uv1.push_back(uv[1].empty() ? v2{0.f, 0.f} : uv[1][i]);
+        }
+        const size_t first = s.triangles.size();
+        auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+            if (mirrored) std::swap(b, c);  // glTF: a negative determinant flips the winding
+            s.triangles.push_back({{base + a, base + b, base + c}, material_index, -1});
+        };
+        const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            if (idx.size() % 3 != 0) throw scene_error(label + ": triangle index count is not a multiple of 3");
+            for (size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
+        } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (size_t i = 0; i + 2 < idx.size(); ++i)
+                if (i % 2 == 0) add(idx[i], idx[i + 1], idx[i + 2]);
+                else add(idx[i + 1], idx[i], idx[i + 2]);
+        } else {
+            for (size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
+        }
+        const size_t count = s.triangles.size() - first;
+        if (count > 0 && !is_black(s.materials[static_cast<size_t>(material_index)].emission))
+            emitter(label, first, count, material_index);
+    }
+
+    void area_light(const tinygltf::Node& node, int ni, const mat4& world) {
+        auto ext = node.extensions.find("EXT_lights_area");
+        if (ext == node.extensions.end()) return;
+        const int li = static_cast<int>(number(ext->second, "light", -1));
+        auto root = m.extensions.find("EXT_lights_area");
+        const std::string label = node_label(node, ni) + " EXT_lights_area light " + std::to_string(li);
+        if (root == m.extensions.end() || !root->second.Has("lights") || !root->second.Get("lights").IsArray())
+            throw scene_error(label + ": the root EXT_lights_area.lights array is missing");
+        const tinygltf::Value& lights = root->second.Get("lights");
+        if (li < 0 || static_cast<size_t>(li) >= lights.ArrayLen()) throw scene_error(label + ": light index out of range");
+        const tinygltf::Value& L = lights.Get(li);
+        const std::string type = L.Has("type") && L.Get("type").IsString() ? L.Get("type").Get<std::string>() : "";
+        if (type != "rect") {
+            s.warnings.push_back(label + ": type '" + type + "' not supported (only 'rect'), ignored");
+            return;
+        }
+        v3 color{1.f, 1.f, 1.f};
+        if (L.Has("color") && L.Get("color").IsArray() && L.Get("color").ArrayLen() == 3)
+            color = {float(L.Get("color").Get(0).GetNumberAsDouble()), float(L.Get("color").Get(1).GetNumberAsDouble()),
+                     float(L.Get("color").Get(2).GetNumberAsDouble())};
+        const double intensity = number(L, "intensity", number(L, "luminance", 1.0));
+        const double size = number(L, "size", 1.0);
+        double aspect = 1.0;
+        if (L.Has("rect")) aspect = number(L.Get("rect"), "aspect", 1.0);
+        aspect = number(L, "aspect", aspect);
+        double w = number(L, "width", size), h = number(L, "height", size / aspect);
+        if (L.Has("rect")) {
+            w = number(L.Get("rect"), "width", w);
+            h = number(L.Get("rect"), "height", h);
+        }
+        const bool two = L.Has("doubleSided") && L.Get("doubleSided").IsBool() && L.Get("doubleSided").Get<bool>();
+        if (!(w > 0) || !(h > 0) || !std::isfinite(w) || !std::isfinite(h) || !(intensity >= 0) || !std::isfinite(intensity))
+            throw scene_error(label + ": size, aspect and intensity must be finite and positive");
+        // edges: local Y then local X, so that cross(edge_x, edge_y) is local -Z (the emitting side)
+        const v3 ex = xform_vector(world, {0.f, float(h), 0.f}), ey = xform_vector(world, {float(w), 0.f, 0.f});
+        const v3 centre = xform_point(world, {0.f, 0.f, 0.f});
+        const v3 corner = centre - ex * 0.5f - ey * 0.5f;
+        auto r = rectsample::make_rect(corner, ex, ey,
+                                       two ? rectsample::sidedness::two_sided : rectsample::sidedness::one_sided,
+                                       opt.rect_tolerance);
+        if (!r.ok()) throw scene_error(label + ": " + r.message());
+        // with a mirroring transform the cross product flips: keep emitting along the node's -Z
+        const v3 minus_z = xform_vector(normal_matrix(world), {0.f, 0.f, -1.f});
+        if (rectsample::dot(minus_z, r.value.n) < 0) {
+            r = rectsample::make_rect(corner, ey, ex, r.value.two_sided ? rectsample::sidedness::two_sided
+                                                                          : rectsample::sidedness::one_sided,
+                                      opt.rect_tolerance);
+        }
+        rect_light rl;
+        rl.shape = r.value;
+        rl.radiance = color * float(intensity);
+        rl.name = label;
+        const int index = static_cast<int>(s.lights.size());
+        s.lights.push_back(rl);
+        add_light_triangles(rl, index);
+    }
+
+    void camera_node(const tinygltf::Node& node, int ni, const mat4& world) {
+        if (node.camera < 0) return;
+        if (static_cast<size_t>(node.camera) >= m.cameras.size())
+            throw scene_error(node_label(node, ni) + ": camera index out of range");
+        const tinygltf::Camera& c = m.cameras[static_cast<size_t>(node.camera)];
+        if (c.type != "perspective") {
+            s.warnings.push_back(node_label(node, ni) + ": camera '" + c.name + "' is not perspective, ignored");
+            return;
+        }
+        camera cam;
+        cam.name = c.name.empty() ? node.name : c.name;
+        cam.position = xform_point(world, {0.f, 0.f, 0.f});
+        cam.forward = rectsample::normalize(xform_vector(world, {0.f, 0.f, -1.f}));
+        v3 up = xform_vector(world, {0.f, 1.f, 0.f});
+        cam.right = rectsample::normalize(rectsample::cross(cam.forward, up));
+        cam.up = rectsample::cross(cam.right, cam.forward);
+        cam.yfov = static_cast<float>(c.perspective.yfov);
+        cam.aspect = static_cast<float>(c.perspective.aspectRatio);
+        if (!(cam.yfov > 0.f && cam.yfov < 3.14f) || !finite3(cam.position) || !finite3(cam.forward) ||
+            !finite3(cam.right))
+            throw scene_error(node_label(node, ni) + ": invalid camera (yfov or transform)");
+        s.cameras.push_back(cam);
+    }
+
+    void traverse(int ni, const mat4& parent, std::vector<char>& on_path, int depth) {
+        if (ni < 0 || static_cast<size_t>(ni) >= m.nodes.size())
+            throw scene_error("node index " + std::to_string(ni) + " out of range");
+        if (on_path[static_cast<size_t>(ni)] || depth > 256) throw scene_error("node hierarchy has a cycle");
+        on_path[static_cast<size_t>(ni)] = 1;
+        const tinygltf::Node& node = m.nodes[static_cast<size_t>(ni)];
+        const mat4 world = mul(parent, local_matrix(node, ni));
+        for (double x : world)
+            if (!std::isfinite(x)) throw scene_error(node_label(node, ni) + ": transform is not finite");
+        if (node.mesh >= 0) {
+            if (static_cast<size_t>(node.mesh) >= m.meshes.size())
+                throw scene_error(node_label(node, ni) + ": mesh index out of range");
+            const tinygltf::Mesh& mesh = m.meshes[static_cast<size_t>(node.mesh)];
+            for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) primitive(mesh, node.mesh, pi, world);
+        }
+        camera_node(node, ni, world);
+        area_light(node, ni, world);
+        for (int c : node.children) traverse(c, world, on_path, depth + 1);
+        on_path[static_cast<size_t>(ni)] = 0;
+    }
+};
+
+bool read_file(const std::string& path, std::vector<unsigned char>& data) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return false;
+    data.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    return !f.bad();
+}
+
+}  // namespace
+
+v3 texture::lookup(v2 uv) const {
+    if (width <= 0 || height <= 0) return {1.f, 1.f, 1.f};
+    float x = uv.x * float(width) - 0.5f, y = uv.y * float(height) - 0.5f;
+    if (!std::isfinite(x) || !std::isfinite(y)) return {1.f, 1.f, 1.f};
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float tx = x - fx, ty = y - fy;
+    auto wrap = [](long i, int n) { return static_cast<size_t>(((i % n) + n) % n); };
+    const long ix = static_cast<long>(fx), iy = static_cast<long>(fy);
+    auto at = [&](long i, long j) {
+        const size_t k = (wrap(j, height) * static_cast<size_t>(width) + wrap(i, width)) * 3;
+        return v3{rgb[k], rgb[k + 1], rgb[k + 2]};
+    };
+    return (at(ix, iy) * (1 - tx) + at(ix + 1, iy) * tx) * (1 - ty) + (at(ix, iy + 1) * (1 - tx) + at(ix + 1, iy + 1) * tx) * ty;
+}
+
+scene load_gltf(const std::string& path, const load_options& opt) {
+    std::vector<unsigned char> bytes;
+    if (!read_file(path, bytes)) throw scene_error(path + ": cannot open file");
+    if (bytes.empty()) throw scene_error(path + ": file is empty");
+    tinygltf::TinyGLTF gltf;
+    tinygltf::Model model;
+    std::string err, warn;
+    const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    std::string base_dir = path.substr(0, path.find_last_of("/\\") == std::string::npos ? 0 : path.find_last_of("/\\"));
+    if (base_dir.empty()) base_dir = ".";
+    bool ok;
+    if (binary)
+        ok = gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base_dir);
+    else
+        ok = gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                      static_cast<unsigned>(bytes.size()), base_dir);
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+        throw scene_error(path + ": not a valid glTF 2.0 file: " + (err.empty() ? std::string("parse error") : err));
+    }
+    scene s;
+    s.path = path;
+    if (!warn.empty()) {
+        std::istringstream ws(warn);
+        for (std::string line; std::getline(ws, line);)
+            if (!line.empty()) s.warnings.push_back("tinygltf: " + line);
+    }
+    for (const std::string& e : model.extensionsRequired)
+        if (e != "KHR_materials_emissive_strength" && e != "EXT_lights_area")
+            throw scene_error(path + ": requires unsupported extension " + e);
+    for (const auto& b : model.buffers)
+        if (b.data.empty() && !b.uri.empty()) throw scene_error(path + ": buffer '" + b.uri + "' could not be loaded");
+
+    loader ld{model, opt, s, {}, {}};
+    ld.load_materials();
+    std::vector<char> on_path(model.nodes.size(), 0);
+    std::vector<int> roots;
+    if (model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) < model.scenes.size())
+        roots = model.scenes[static_cast<size_t>(model.defaultScene)].nodes;
+    else if (!model.scenes.empty())
+        roots = model.scenes[0].nodes;
+    else {  // no scene: every node that is nobody's child
+        std::vector<char> child(model.nodes.size(), 0);
+        for (const auto& n : model.nodes)
+            for (int c : n.children)
+                if (c >= 0 && static_cast<size_t>(c) < child.size()) child[static_cast<size_t>(c)] = 1;
+        for (size_t i = 0; i < model.nodes.size(); ++i)
+            if (!child[i]) roots.push_back(static_cast<int>(i));
+    }
+    for (int r : roots) ld.traverse(r, identity(), on_path, 0);
+    if (s.triangles.empty()) throw scene_error(path + ": the scene has no triangles");
+    if (s.positions.size() >= (std::size_t(1) << 31)) throw scene_error(path + ": too many vertices");
+    s.bounds_min = s.bounds_max = s.positions[s.triangles[0].v[0]];
+    for (const auto& t : s.triangles)
+        for (auto v : t.v) {
+            s.bounds_min = vmin3(s.bounds_min, s.positions[v]);
+            s.bounds_max = vmax3(s.bounds_max, s.positions[v]);
+        }
+    return s;
+}
+
+camera frame_bounds(const scene& s, float aspect) {
+    camera c;
+    c.name = "(framing the bounds)";
+    const v3 centre = (s.bounds_min + s.bounds_max) * 0.5f;
+    const v3 half = (s.bounds_max - s.bounds_min) * 0.5f;
+    const float ty = std::tan(c.yfov * 0.5f), tx = ty * aspect;
+    const float d = std::max(half.y / ty, half.x / tx) * 1.05f + half.z;
+    c.position = centre + v3{0.f, 0.f, std::max(d, 1e-3f)};
+    return c;
+}
+
+}  // namespace rsr

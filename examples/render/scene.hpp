@@ -1,0 +1,93 @@
+// rectsample-render: the scene as the renderer sees it, loaded from glTF 2.0.
+#pragma once
+
+#include <rectsample/rect.hpp>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rsr {
+
+using v3 = rectsample::vec3<float>;
+using v2 = rectsample::vec2<float>;
+
+inline v3 mul(const v3& a, const v3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+inline v3 vmin3(const v3& a, const v3& b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
+inline v3 vmax3(const v3& a, const v3& b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
+inline float max_comp(const v3& a) { return std::max(a.x, std::max(a.y, a.z)); }
+inline bool is_black(const v3& a) { return !(a.x > 0.f) && !(a.y > 0.f) && !(a.z > 0.f); }
+
+/// Any input the renderer refuses: the message names the file part at fault.
+struct scene_error : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// Linear RGB texture, repeat wrap, bilinear lookup.
+struct texture {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  ///< linear, 3 floats per texel, row 0 at v = 0
+    v3 lookup(v2 uv) const;
+};
+
+/// glTF pbrMetallicRoughness reduced to what the renderer shades: a Lambertian
+/// diffuse of albedo base_color (x texture), plus emission (emissiveFactor x strength).
+struct material {
+    std::string name;
+    v3 base_color{0.8f, 0.8f, 0.8f};
+    int base_texture = -1;  ///< index into scene::textures
+    int base_texcoord = 0;  ///< TEXCOORD_n set of the base colour texture
+    v3 emission{0.f, 0.f, 0.f};
+    bool double_sided = false;
+};
+
+struct triangle {
+    std::uint32_t v[3];
+    std::int32_t material;
+    std::int32_t light = -1;  ///< index of the rectangle light this triangle is part of, -1 if none
+};
+
+/// A rectangle light: the library's definition plus its radiance.
+struct rect_light {
+    rectsample::rect<float> shape;
+    v3 radiance;
+    std::string name;
+};
+
+/// glTF perspective camera in world space (looks along -Z of its node, +Y up).
+struct camera {
+    std::string name;
+    v3 position{0.f, 0.f, 0.f};
+    v3 right{1.f, 0.f, 0.f}, up{0.f, 1.f, 0.f}, forward{0.f, 0.f, -1.f};  ///< orthonormal
+    float yfov = 0.6911f;       ///< vertical field of view [rad]
+    float aspect = 0.f;         ///< 0: from the image size
+};
+
+struct scene {
+    std::string path;
+    // flattened geometry, world space
+    std::vector<v3> positions;
+    std::vector<v3> normals;      ///< per vertex, may be empty per vertex range (then (0,0,0))
+    std::vector<v2> uv0, uv1;     ///< per vertex, (0,0) where absent
+    std::vector<triangle> triangles;
+    std::vector<material> materials;
+    std::vector<texture> textures;
+    std::vector<rect_light> lights;
+    std::vector<camera> cameras;
+    v3 bounds_min{0.f, 0.f, 0.f}, bounds_max{0.f, 0.f, 0.f};
+    std::vector<std::string> warnings;
+    int emitters_not_rectangles = 0;  ///< emissive primitives seen only directly (and via --mis)
+};
+
+struct load_options {
+    float rect_tolerance = 1e-3f;  ///< relative: planarity / closing error of a rectangle's corners
+};
+
+/// Load a .gltf or .glb. Throws scene_error with a clear message on any invalid input.
+scene load_gltf(const std::string& path, const load_options& opt = {});
+
+/// A camera framing the scene bounds, looking along -Z (used when the file has none).
+camera frame_bounds(const scene& s, float aspect);
+
+}  // namespace rsr
