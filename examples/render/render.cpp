@@ -331,9 +331,13 @@ struct integrator : integrator_base {
                             w *= pl / (pl + pb);
                         }
                         if (!(w > 0.f) || !std::isfinite(w)) return;
-                        const float tfar = ls.distance - 2.f * eps;
+                        // the shadow ray runs from the offset origin to the sampled point and stops eps
+                        // short of it (stopping short along wi instead misses at grazing incidence)
+                        const v3 d = ls.point - org;
+                        const float len = rectsample::length(d);
+                        const float tfar = len - eps;
                         if (!(tfar > 0.f)) return;
-                        push(sc.packet, org, ls.wi, tfar, fl * w, acc, st);
+                        push(sc.packet, org, d / len, tfar, fl * w, acc, st);
                     });
         }
         st.sampling_ticks += ticks() - t0;

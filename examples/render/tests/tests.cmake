@@ -1,1 +1,70 @@
+# rectsample-render's tests (label "render"), included from ../CMakeLists.txt.
+set(_rsr_data "${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
+set(_rsr_scenes "${CMAKE_CURRENT_SOURCE_DIR}/../scenes")
+set(_rsr_bevy "${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/scenes/cornell_box_bevy/CornellBox.glb")
+set(_rsr_dir "${CMAKE_CURRENT_BINARY_DIR}/test-output")
+set(_rsr_small --width 48 --height 48)
 
+function(rsr_compare_test name scene mode a_args b_args)
+  add_test(NAME render.${name}
+           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
+                   -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene} -DDIR=${_rsr_dir}
+                   -DNAME=${name} "-DA_ARGS=${a_args}" "-DB_ARGS=${b_args}" -DMODE=${mode}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
+  set_tests_properties(render.${name} PROPERTIES LABELS render SKIP_REGULAR_EXPRESSION "SKIPPED")
+endfunction()
+
+function(rsr_fail_test name expect)  # remaining arguments: the renderer's arguments
+  set(out "${_rsr_dir}/fail-${name}.exr")
+  set(args ${ARGN})
+  if("${ARGN}" MATCHES "NO_OUTPUT")
+    list(REMOVE_ITEM args NO_OUTPUT)
+    set(out "")
+  else()
+    list(APPEND args -o ${out})
+  endif()
+  add_test(NAME render.bad_input.${name}
+           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render> "-DARGS=${args}" "-DEXPECT=${expect}"
+                   "-DOUT=${out}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_fail.cmake)
+  set_tests_properties(render.bad_input.${name} PROPERTIES LABELS render)
+endfunction()
+
+# --- an unoccluded diffuse plane under one light == analytic.hpp's projected solid angle x L x albedo / pi
+set(_ref --method exact-unoccluded)
+set(_px ${_rsr_small} --spp 16 --seed 7)
+rsr_compare_test(analytic.emissive.area "${_rsr_data}/plane_emissive.gltf" reference "${_px}" "${_px};${_ref}")
+rsr_compare_test(analytic.emissive.area_mis "${_rsr_data}/plane_emissive.gltf" reference "${_px};--mis" "${_px};${_ref}")
+rsr_compare_test(analytic.ext_lights_area.area "${_rsr_data}/plane_ext_lights_area.gltf" reference "${_px}" "${_px};${_ref}")
+foreach(m sr sr-cos as as-progressive aa)
+  rsr_compare_test(analytic.emissive.${m} "${_rsr_data}/plane_emissive.gltf" reference "${_px};--method;${m}" "${_px};${_ref}")
+endforeach()
+
+# --- unbiased methods agree (independent seeds; per-pixel standard errors from the renders)
+set(_bank "${_rsr_scenes}/cornell-ball-size16.gltf")
+rsr_compare_test(agree.area_counts "${_bank}" agree "${_rsr_small};--spp;16;--light-samples;4;--seed;1"
+                 "${_rsr_small};--spp;16;--light-samples;64;--seed;2")
+rsr_compare_test(agree.area_mis "${_bank}" agree "${_rsr_small};--spp;16;--seed;3" "${_rsr_small};--spp;16;--seed;4;--mis")
+foreach(m sr sr-cos as as-progressive)
+  rsr_compare_test(agree.area_${m} "${_bank}" agree "${_rsr_small};--spp;16;--seed;5"
+                   "${_rsr_small};--spp;16;--seed;6;--method;${m}")
+endforeach()
+
+# --- determinism: same seed, same image, whatever the thread count
+rsr_compare_test(determinism.threads "${_rsr_bevy}" same "${_rsr_small};--spp;4;--seed;9;--mis;--threads;1"
+                 "${_rsr_small};--spp;4;--seed;9;--mis;--threads;2")
+
+# --- bad input: a clear message, a non-zero exit, no crash, existing outputs untouched
+rsr_fail_test(missing_file "cannot open file" "${_rsr_data}/does-not-exist.glb")
+rsr_fail_test(truncated_glb "not a valid glTF" "${_rsr_data}/truncated.glb")
+rsr_fail_test(malformed_gltf "not a valid glTF.*parse error" "${_rsr_data}/malformed.gltf")
+rsr_fail_test(missing_buffer "missing.bin" "${_rsr_data}/missing_buffer.gltf")
+rsr_fail_test(accessor_out_of_range "accessor #0.*elements need" "${_rsr_data}/bad_accessor.gltf")
+rsr_fail_test(nan_vertices "NaN or infinite position" "${_rsr_data}/nan_vertices.gltf")
+rsr_fail_test(zero_area_emitter "'flat light'.*zero area" "${_rsr_data}/zero_area_emitter.gltf")
+rsr_fail_test(nonplanar_emitter "'bent light'.*not coplanar" "${_rsr_data}/nonplanar_emitter.gltf")
+rsr_fail_test(unwritable_output "cannot write there" NO_OUTPUT "${_rsr_data}/plane_emissive.gltf" -o
+              "${_rsr_dir}/no-such-dir/out.exr")
+rsr_fail_test(unknown_method "--method bogus: unknown method" "${_rsr_data}/plane_emissive.gltf" --method bogus)
+rsr_fail_test(bad_number "--spp: expected an integer" "${_rsr_data}/plane_emissive.gltf" --spp 0)
+rsr_fail_test(camera_out_of_range "--camera 3: the scene has 1 camera" "${_rsr_data}/plane_emissive.gltf" --camera 3)
+rsr_fail_test(output_not_exr "must end in .exr" NO_OUTPUT "${_rsr_data}/plane_emissive.gltf" -o "${_rsr_dir}/x.png")

@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""Write the small glTF fixtures of rectsample-render's tests into tests/data/.
+
+Standard library only; the outputs are committed, so the tests do not need Python.
+"""
+import base64
+import json
+import math
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.join(HERE, "data")
+
+
+def doc(meshes_spec, camera=None, extra=None):
+    """meshes_spec: list of (name, positions, indices, material dict, node extras)."""
+    blob = bytearray()
+    views, accessors, meshes, nodes, materials = [], [], [], [], []
+
+    def view(data, target):
+        while len(blob) % 4:
+            blob.append(0)
+        views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(data), "target": target})
+        blob.extend(data)
+        return len(views) - 1
+
+    for name, pos, idx, mat in meshes_spec:
+        flat = [c for p in pos for c in p]
+        pv = view(struct.pack("<%df" % len(flat), *flat), 34962)
+        iv = view(struct.pack("<%dI" % len(idx), *idx), 34963)
+        accessors.append({"bufferView": pv, "componentType": 5126, "count": len(pos), "type": "VEC3"})
+        accessors.append({"bufferView": iv, "componentType": 5125, "count": len(idx), "type": "SCALAR"})
+        materials.append(mat)
+        meshes.append({"name": name, "primitives": [{"attributes": {"POSITION": len(accessors) - 2},
+                                                      "indices": len(accessors) - 1, "material": len(materials) - 1}]})
+        nodes.append({"name": name, "mesh": len(meshes) - 1})
+    d = {"asset": {"version": "2.0", "generator": "rectsample-render tests/make_fixtures.py"},
+         "scene": 0, "scenes": [{"nodes": list(range(len(nodes)))}], "nodes": nodes, "meshes": meshes,
+         "materials": materials, "accessors": accessors, "bufferViews": views,
+         "buffers": [{"byteLength": len(blob),
+                      "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(blob)).decode()}]}
+    if camera is not None:
+        d["cameras"] = [{"type": "perspective", "perspective": {"yfov": camera["yfov"], "znear": 0.01}}]
+        d["nodes"].append({"name": "camera", "camera": 0, "translation": camera["t"], "rotation": camera["r"]})
+        d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
+    if extra:
+        extra(d)
+    return d
+
+
+def diffuse(c, double_sided=True):
+    return {"doubleSided": double_sided, "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 1.0],
+                                                                   "metallicFactor": 0.0}}
+
+
+def emitter(strength, double_sided=False):
+    return {"doubleSided": double_sided, "emissiveFactor": [1.0, 1.0, 1.0],
+            "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": strength}},
+            "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0.0}}
+
+
+def quad(y, x0, x1, z0, z1, down):
+    """Horizontal quad at height y; normal -y if down else +y (glTF counter-clockwise front)."""
+    p = [[x0, y, z0], [x1, y, z0], [x1, y, z1], [x0, y, z1]]
+    return p, ([0, 1, 2, 0, 2, 3] if down else [0, 2, 1, 0, 3, 2])
+
+
+def look_down(angle_deg):
+    """Quaternion rotating -Z (glTF camera forward) down by angle about +X."""
+    a = math.radians(-angle_deg) / 2.0
+    return [math.sin(a), 0.0, 0.0, math.cos(a)]
+
+
+def write(name, d):
+    with open(os.path.join(DATA, name), "w") as f:
+        json.dump(d, f, indent=1)
+        f.write("\n")
+
+
+def main():
+    os.makedirs(DATA, exist_ok=True)
+    cam = {"yfov": 0.9, "t": [0.0, 1.2, 2.6], "r": look_down(30.0)}
+    plane = quad(0.0, -3.0, 3.0, -3.0, 3.0, down=False)
+    light = quad(1.5, -0.4, 0.4, -0.7, 0.3, down=True)
+    # an unoccluded diffuse plane under one one-sided rectangle light (emissive geometry)
+    write("plane_emissive.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                      ("light", light[0], light[1], emitter(10.0))], cam))
+
+    # the same plane lit by an EXT_lights_area rect light: 0.8 x 1.0 m, 10 nits, pointing down
+    def ext(d):
+        d["extensionsUsed"] = ["EXT_lights_area"]
+        d["extensions"] = {"EXT_lights_area": {"lights": [
+            {"type": "rect", "color": [1.0, 0.9, 0.8], "intensity": 10.0, "size": 0.8, "rect": {"aspect": 0.8}}]}}
+        # node's -Z must point down (-y): rotating -90 deg about +X maps -Z to -Y
+        a = math.radians(-90.0) / 2.0
+        d["nodes"].append({"name": "area light", "translation": [0.0, 1.5, -0.2],
+                           "rotation": [math.sin(a), 0.0, 0.0, math.cos(a)],
+                           "extensions": {"EXT_lights_area": {"light": 0}}})
+        d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
+    write("plane_ext_lights_area.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))], cam, ext))
+
+    # bad inputs -----------------------------------------------------------------------
+    write("zero_area_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),
+                                         ("flat light", [[0, 1, 0], [1, 1, 0], [2, 1, 0], [3, 1, 0]],
+                                          [0, 1, 2, 0, 2, 3], emitter(5.0))], cam))
+    np = [list(v) for v in light[0]]
+    np[2][1] += 0.2  # lift one corner: not planar
+    write("nonplanar_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),
+                                         ("bent light", np, light[1], emitter(5.0))], cam))
+    nan = [list(v) for v in plane[0]]
+    nan[1][0] = float("nan")
+    write("nan_vertices.gltf", doc([("plane with NaN", nan, plane[1], diffuse([0.5, 0.5, 0.5])),
+                                    ("light", light[0], light[1], emitter(5.0))], cam))
+    d = doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5]))], cam)
+    d["accessors"][0]["count"] = 1000  # more elements than its bufferView holds
+    write("bad_accessor.gltf", d)
+    d = doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5]))], cam)
+    d["buffers"][0]["uri"] = "missing.bin"
+    write("missing_buffer.gltf", d)
+    with open(os.path.join(DATA, "malformed.gltf"), "w") as f:
+        f.write('{"asset": {"version": "2.0"}, "meshes": [ {"primitives": [}\n')
+
+
+if __name__ == "__main__":
+    main()
