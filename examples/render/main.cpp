@@ -207,14 +207,17 @@ int main(int argc, char** argv) {
            << "    \"bvh_build\": " << st.setup_s << ",\n"
            << "    \"render\": " << st.render_s << ",\n"
            << "    \"light_sampling\": " << st.light_sampling_s << ",\n"
+           << "    \"shading\": " << st.shading_s << ",\n"
            << "    \"tracing\": " << st.tracing_s << ",\n"
            << "    \"total\": " << total_s << ",\n"
-           << "    \"note\": \"light_sampling and tracing are thread-seconds (summed over threads); "
-              "fractions are of render wall time x threads\"\n"
+           << "    \"note\": \"light_sampling (method setup + draws), shading (BSDF, weights, shadow-ray "
+              "setup) and tracing (Embree calls) are thread-seconds summed over threads; fractions are of render wall "
+              "time x threads\"\n"
            << "  },\n"
            << "  \"fractions\": {\"light_sampling\": " << st.light_sampling_s / thread_s
-           << ", \"tracing\": " << st.tracing_s / thread_s
-           << ", \"other\": " << std::max(0.0, 1.0 - (st.light_sampling_s + st.tracing_s) / thread_s) << "},\n"
+           << ", \"shading\": " << st.shading_s / thread_s << ", \"tracing\": " << st.tracing_s / thread_s
+           << ", \"other\": " << std::max(0.0, 1.0 - (st.light_sampling_s + st.shading_s + st.tracing_s) / thread_s)
+           << "},\n"
            << "  \"rays\": {\"camera\": " << st.camera_rays << ", \"shadow\": " << st.shadow_rays
            << ", \"bsdf\": " << st.bsdf_rays << ", \"total\": " << (st.camera_rays + st.shadow_rays + st.bsdf_rays)
            << "},\n"

@@ -118,7 +118,7 @@ struct embree_scene {
 struct thread_stats {
     std::uint64_t camera_rays = 0, shadow_rays = 0, bsdf_rays = 0, shading_points = 0, light_samples = 0,
                   lights_culled = 0;
-    std::uint64_t sampling_ticks = 0, tracing_ticks = 0;
+    std::uint64_t sampling_ticks = 0, shading_ticks = 0, tracing_ticks = 0;
 };
 
 /// Up to 16 shadow rays from one shading point, traced with rtcOccluded16.
@@ -274,7 +274,7 @@ struct integrator_base {
         if (++pk.n == 16) {
             const std::uint64_t t1 = ticks();
             flush(pk, acc, st);
-            st.sampling_ticks -= ticks() - t1;  // flushing is tracing, not sampling
+            st.shading_ticks -= ticks() - t1;  // flushing is tracing, not shading
         }
     }
 
@@ -293,6 +293,11 @@ struct integrator : integrator_base {
     struct scratch {
         std::vector<sampler> samplers;
         std::vector<int> sampler_of_light;
+        struct drawn_sample {
+            methods::sample_t ls;
+            float weight;
+        };
+        std::vector<drawn_sample> drawn;
         shadow_packet packet;
     };
 
@@ -303,8 +308,8 @@ struct integrator : integrator_base {
         const v3 f = h.albedo * (1.f / pi);  // Lambertian BRDF
         const v3 org = h.p + h.ng * eps;
         const float n_light = float(opt.light_samples);
-        std::uint64_t t0 = ticks();
         sc.samplers.clear();
+        std::uint64_t t0 = 0;
         for (size_t k = 0; k < s.lights.size(); ++k) {
             sc.sampler_of_light[k] = -1;
             const rect_light& L = s.lights[k];
@@ -312,35 +317,44 @@ struct integrator : integrator_base {
                 ++st.lights_culled;
                 continue;
             }
+            // 1. light sampling proper: the method's setup and its N samples (timed alone)
+            t0 = ticks();
             const sampler smp = M::make(L.shape, h.p, h.ns, nx, ny);
+            sc.drawn.clear();
+            if (smp.valid())
+                M::draw(smp, nx, ny, [&]() { return rng.uniform2(); },
+                        [&](const methods::sample_t& ls, float weight) { sc.drawn.push_back({ls, weight}); });
+            const std::uint64_t t1 = ticks();
+            st.sampling_ticks += t1 - t0;
             if (!smp.valid()) {
                 ++st.lights_culled;
                 continue;
             }
             sc.sampler_of_light[k] = static_cast<int>(sc.samplers.size());
             sc.samplers.push_back(smp);
+            st.light_samples += sc.drawn.size();
+            // 2. shading: BSDF x cosine x weight, and shadow rays only for non-zero contributions
             const v3 fl = mul(f, L.radiance);
-            M::draw(smp, nx, ny, [&]() { return rng.uniform2(); },
-                    [&](const methods::sample_t& ls, float weight) {
-                        ++st.light_samples;
-                        const float cs = rectsample::dot(h.ns, ls.wi), cg = rectsample::dot(h.ng, ls.wi);
-                        if (!(cs > 0.f) || !(cg > 0.f)) return;
-                        float w = weight * cs;
-                        if (opt.mis) {
-                            const float pb = cs / pi, pl = n_light * ls.pdf;
-                            w *= pl / (pl + pb);
-                        }
-                        if (!(w > 0.f) || !std::isfinite(w)) return;
-                        // the shadow ray runs from the offset origin to the sampled point and stops eps
-                        // short of it (stopping short along wi instead misses at grazing incidence)
-                        const v3 d = ls.point - org;
-                        const float len = rectsample::length(d);
-                        const float tfar = len - eps;
-                        if (!(tfar > 0.f)) return;
-                        push(sc.packet, org, d / len, tfar, fl * w, acc, st);
-                    });
+            for (const auto& dw : sc.drawn) {
+                const methods::sample_t& ls = dw.ls;
+                const float cs = rectsample::dot(h.ns, ls.wi), cg = rectsample::dot(h.ng, ls.wi);
+                if (!(cs > 0.f) || !(cg > 0.f)) continue;
+                float w = dw.weight * cs;
+                if (opt.mis) {
+                    const float pb = cs / pi, pl = n_light * ls.pdf;
+                    w *= pl / (pl + pb);
+                }
+                if (!(w > 0.f) || !std::isfinite(w)) continue;
+                // the shadow ray runs from the offset origin to the sampled point and stops eps
+                // short of it (stopping short along wi instead misses at grazing incidence)
+                const v3 d = ls.point - org;
+                const float len = rectsample::length(d);
+                const float tfar = len - eps;
+                if (!(tfar > 0.f)) continue;
+                push(sc.packet, org, d / len, tfar, fl * w, acc, st);
+            }
+            st.shading_ticks += ticks() - t1;
         }
-        st.sampling_ticks += ticks() - t0;
         flush(sc.packet, acc, st);
         if (opt.mis) {
             const v3 wi = cosine_hemisphere(h.ns, rng.uniform2());
@@ -399,6 +413,7 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
         typename I::scratch sc{};
         if constexpr (!std::is_same<I, reference_integrator>::value) {
             sc.sampler_of_light.assign(s.lights.size(), -1);
+            sc.drawn.reserve(static_cast<size_t>(opt.light_samples));
             sc.samplers.reserve(s.lights.size());
         }
         return sc;
@@ -495,6 +510,7 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
         out.light_samples += st.light_samples;
         out.lights_culled += st.lights_culled;
         out.light_sampling_s += static_cast<double>(st.sampling_ticks) * sec_per_tick;
+        out.shading_s += static_cast<double>(st.shading_ticks) * sec_per_tick;
         out.tracing_s += static_cast<double>(st.tracing_ticks) * sec_per_tick;
     }
     return img;
