@@ -2,6 +2,9 @@
 set(_rsr_data "${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
 set(_rsr_scenes "${CMAKE_CURRENT_SOURCE_DIR}/../scenes")
 set(_rsr_bevy "${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/scenes/cornell_box_bevy/CornellBox.glb")
+if(NOT EXISTS "${_rsr_bevy}")  # ../shared is not part of the repository: fall back on the bank
+  set(_rsr_bevy "${CMAKE_CURRENT_SOURCE_DIR}/../scenes/cornell-ball-size16.gltf")
+endif()
 set(_rsr_dir "${CMAKE_CURRENT_BINARY_DIR}/test-output")
 set(_rsr_small --width 48 --height 48)
 
