@@ -54,7 +54,10 @@ add_executable(rectsample-render
 target_compile_features(rectsample-render PRIVATE cxx_std_17)
 target_link_libraries(rectsample-render PRIVATE
   rectsample::rectsample TinyGLTF::TinyGLTF embree TBB::tbb OpenImageIO::OpenImageIO)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+# the project's warning set (and -Werror when RECTSAMPLE_WERROR), when the top level defines it
+if(TARGET rectsample_warnings)
+  target_link_libraries(rectsample-render PRIVATE rectsample_warnings)
+elseif(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(rectsample-render PRIVATE -Wall -Wextra)
 endif()
 
@@ -62,5 +65,8 @@ endif()
 add_executable(rectsample-render-compare tests/compare.cpp)
 target_compile_features(rectsample-render-compare PRIVATE cxx_std_17)
 target_link_libraries(rectsample-render-compare PRIVATE OpenImageIO::OpenImageIO)
+if(TARGET rectsample_warnings)
+  target_link_libraries(rectsample-render-compare PRIVATE rectsample_warnings)
+endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/tests.cmake)

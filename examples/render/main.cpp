@@ -65,7 +65,8 @@ double parse_double(const std::string& opt, const char* s) {
 
 std::string json_escape(const std::string& s) {
     std::string o;
-    for (unsigned char c : s) {
+    for (const char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
         if (c == '"' || c == '\\') {
             o += '\\';
             o += static_cast<char>(c);
@@ -139,6 +140,12 @@ int main(int argc, char** argv) {
         if (!rsr::is_reference_method(opt.method)) {
             const std::string why = rsr::methods::unavailable_reason(opt.method);
             if (!why.empty()) throw cli_error("--method " + opt.method + ": " + why);
+            bool square = false;
+            rsr::methods::dispatch(opt.method, [&](auto tag) { square = decltype(tag)::type::square_grid; });
+            const int n = opt.light_samples, r = static_cast<int>(std::lround(std::sqrt(double(n))));
+            if (square && r * r != n)
+                throw cli_error("--method " + opt.method + " draws an n x n grid: --light-samples must be a square (" +
+                                std::to_string(n) + " is not)");
         }
     } catch (const cli_error& e) {
         std::fprintf(stderr, "rectsample-render: %s\n%s", e.what(), usage);

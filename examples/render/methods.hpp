@@ -50,10 +50,6 @@ struct make_p {  // S(light, p)
     static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p); }
 };
 template <class S>
-struct make_p_params {  // S(light, p, params{}) with default parameters
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p, {}); }
-};
-template <class S>
 struct make_p_normal {  // S(light, p, receiver normal)
     static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int, int) { return S(l, p, n); }
 };
@@ -61,10 +57,24 @@ template <class S>
 struct make_p_grid {  // S(light, p, nx, ny): samplers that stratify natively
     static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) { return S(l, p, nx, ny); }
 };
+#ifdef RSR_HAVE_SR
 template <class S>
-struct make_p_count {  // S(light, p, n): samplers set up for n samples
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) { return S(l, p, nx * ny); }
+struct make_sr_nofix {  // S(light, p, sr_params::nofix()): Urena's textbook map, neither memo fix
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p, rectsample::sr_params::nofix()); }
 };
+#endif
+#ifdef RSR_HAVE_AA
+template <class S>
+struct make_aa {  // S(light, p, n): an n x n grid (the integrator checks nx == ny)
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int) { return S(l, p, nx); }
+};
+template <class S>
+struct make_aa_memo {  // the memo's literal disks
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int) {
+        return S(l, p, nx, rectsample::aa_params::literal<T>());
+    }
+};
+#endif
 
 // --- draw policies: call f(sample, weight) for each of the nx * ny samples; next() gives jitter in [0,1)^2
 /// sample(u) on jittered strata of the unit square: weight 1 / (N pdf).
@@ -88,6 +98,15 @@ struct draw_indexed {
             }
     }
 };
+/// sample_all(next, f(ls, 1/N)): the method marches its own cells (as.hpp): weight 1 / (N pdf).
+struct draw_all {
+    template <class S, class Next, class F>
+    static void draw(const S& s, int, int, Next&& next, F&& f) {
+        s.sample_all(next, [&](const sample_t& ls, T w) {
+            if (ls.valid) f(ls, w / ls.pdf);
+        });
+    }
+};
 /// sample(i, j, xi) -> {light_sample ls; T weight}: the method gives its own estimator weight.
 struct draw_weighted {
     template <class S, class Next, class F>
@@ -100,9 +119,10 @@ struct draw_weighted {
     }
 };
 
-template <class S, template <class> class Make, class Draw>
+template <class S, template <class> class Make, class Draw, bool Square = false>
 struct method {
     using sampler = S;
+    static constexpr bool square_grid = Square;  ///< needs --light-samples = n * n
     static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int nx, int ny) {
         return Make<S>::make(l, p, n, nx, ny);
     }
@@ -113,17 +133,19 @@ struct method {
 // --- the methods: one line each ----------------------------------------------------------
 struct area_method : method<rectsample::area_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "area"; };
 #ifdef RSR_HAVE_SR
-struct sr_method : method<rectsample::sr_sampler<T>, make_p_params, draw_stratified> { static constexpr const char* name = "sr"; };
+struct sr_method : method<rectsample::sr_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "sr"; };
+struct sr_nofix_method : method<rectsample::sr_sampler<T>, make_sr_nofix, draw_stratified> { static constexpr const char* name = "sr-nofix"; };
 #endif
 #ifdef RSR_HAVE_SR_COS
 struct sr_cos_method : method<rectsample::sr_cos_sampler<T>, make_p_normal, draw_stratified> { static constexpr const char* name = "sr-cos"; };
 #endif
 #ifdef RSR_HAVE_AS
-struct as_method : method<rectsample::as_sampler<T>, make_p_grid, draw_indexed> { static constexpr const char* name = "as"; };
+struct as_method : method<rectsample::as_sampler<T>, make_p_grid, draw_all> { static constexpr const char* name = "as"; };
 struct as_progressive_method : method<rectsample::as_progressive_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "as-progressive"; };
 #endif
 #ifdef RSR_HAVE_AA
-struct aa_method : method<rectsample::aa_sampler<T>, make_p_count, draw_weighted> { static constexpr const char* name = "aa"; };
+struct aa_method : method<rectsample::aa_sampler<T>, make_aa, draw_weighted, true> { static constexpr const char* name = "aa"; };
+struct aa_memo_method : method<rectsample::aa_sampler<T>, make_aa_memo, draw_weighted, true> { static constexpr const char* name = "aa-memo"; };
 #endif
 
 template <class M>
@@ -137,6 +159,7 @@ bool dispatch(const std::string& name, F&& f) {
     if (name == area_method::name) return f(tag<area_method>{}), true;
 #ifdef RSR_HAVE_SR
     if (name == sr_method::name) return f(tag<sr_method>{}), true;
+    if (name == sr_nofix_method::name) return f(tag<sr_nofix_method>{}), true;
 #endif
 #ifdef RSR_HAVE_SR_COS
     if (name == sr_cos_method::name) return f(tag<sr_cos_method>{}), true;
@@ -147,6 +170,7 @@ bool dispatch(const std::string& name, F&& f) {
 #endif
 #ifdef RSR_HAVE_AA
     if (name == aa_method::name) return f(tag<aa_method>{}), true;
+    if (name == aa_memo_method::name) return f(tag<aa_memo_method>{}), true;
 #endif
     return false;
 }
@@ -165,7 +189,7 @@ inline std::string unavailable_reason(const std::string& name) {
     if (name == "as" || name == "as-progressive") return "needs rectsample/as.hpp, which is not in the library yet";
     if (name == "sr") return "needs rectsample/sr.hpp, which is not in the library yet";
     if (name == "sr-cos") return "needs rectsample/sr_cosine.hpp, which is not in the library yet";
-    if (name == "sr-nofix") return "needs rectsample/sr.hpp's option to disable the small-area fix (not in the library yet)";
+    if (name == "sr-nofix") return "needs rectsample/sr.hpp, which is not in the library yet";
     return "unknown method";
 }
 

@@ -114,6 +114,13 @@ struct embree_scene {
     embree_scene& operator=(const embree_scene&) = delete;
 };
 
+/// N samples -> nx x ny strata, nx the largest divisor of N not above sqrt(N).
+void strata(int n, int& nx, int& ny) {
+    nx = std::max(1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(n)))));
+    while (n % nx != 0) --nx;
+    ny = n / nx;
+}
+
 struct thread_stats {
     std::uint64_t camera_rays = 0, shadow_rays = 0, bsdf_rays = 0, shading_points = 0, light_samples = 0,
                   lights_culled = 0;
@@ -161,9 +168,7 @@ struct integrator_base {
         const v3 ext = s.bounds_max - s.bounds_min;
         const float size = std::max({max_comp(ext), std::abs(max_comp(s.bounds_max)), std::abs(max_comp(s.bounds_min * -1.f)), 1e-6f});
         eps = 2e-5f * size;
-        nx = std::max(1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(o.light_samples)))));
-        while (o.light_samples % nx != 0) --nx;
-        ny = o.light_samples / nx;
+        strata(o.light_samples, nx, ny);
         const float aspect = cam.aspect > 0.f ? cam.aspect : float(o.width) / float(o.height);
         tan_y = std::tan(cam.yfov * 0.5f);
         tan_x = tan_y * aspect;
@@ -540,6 +545,11 @@ image render(const scene& s, const render_options& opt, render_stats& stats) {
     image img;
     const bool found = methods::dispatch(opt.method, [&](auto tag) {
         using M = typename decltype(tag)::type;
+        int nx, ny;
+        strata(opt.light_samples, nx, ny);
+        if (M::square_grid && nx != ny)
+            throw std::runtime_error("--method " + opt.method + " draws an n x n grid: --light-samples must be a square (" +
+                                     std::to_string(opt.light_samples) + " is not)");
         img = run<integrator<M>>(s, opt, es, cam, stats);
     });
     if (!found) {

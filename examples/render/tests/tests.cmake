@@ -38,7 +38,7 @@ set(_px ${_rsr_small} --spp 16 --seed 7)
 rsr_compare_test(analytic.emissive.area "${_rsr_data}/plane_emissive.gltf" reference "${_px}" "${_px};${_ref}")
 rsr_compare_test(analytic.emissive.area_mis "${_rsr_data}/plane_emissive.gltf" reference "${_px};--mis" "${_px};${_ref}")
 rsr_compare_test(analytic.ext_lights_area.area "${_rsr_data}/plane_ext_lights_area.gltf" reference "${_px}" "${_px};${_ref}")
-foreach(m sr sr-cos as as-progressive aa)
+foreach(m sr sr-cos as as-progressive)
   rsr_compare_test(analytic.emissive.${m} "${_rsr_data}/plane_emissive.gltf" reference "${_px};--method;${m}" "${_px};${_ref}")
 endforeach()
 
@@ -50,6 +50,13 @@ rsr_compare_test(agree.area_mis "${_bank}" agree "${_rsr_small};--spp;16;--seed;
 foreach(m sr sr-cos as as-progressive)
   rsr_compare_test(agree.area_${m} "${_bank}" agree "${_rsr_small};--spp;16;--seed;5"
                    "${_rsr_small};--spp;16;--seed;6;--method;${m}")
+endforeach()
+
+# --- every method renders every kind of light of the bank (AA and sr-nofix are biased by design:
+#     they are only run here, through the same driver against themselves at another thread count)
+foreach(m area aa aa-memo as as-progressive sr sr-nofix sr-cos)
+  rsr_compare_test(smoke.${m} "${_rsr_scenes}/cornell-ball-tiny.gltf" same "--width;24;--height;24;--method;${m};--threads;1"
+                   "--width;24;--height;24;--method;${m};--threads;2")
 endforeach()
 
 # --- determinism: same seed, same image, whatever the thread count
