@@ -213,6 +213,7 @@ int main(int argc, char** argv) {
            << "    \"load\": " << load_s << ",\n"
            << "    \"bvh_build\": " << st.setup_s << ",\n"
            << "    \"render\": " << st.render_s << ",\n"
+           << "    \"render_cpu\": " << st.render_cpu_s << ",\n"
            << "    \"light_sampling\": " << st.light_sampling_s << ",\n"
            << "    \"shading\": " << st.shading_s << ",\n"
            << "    \"tracing\": " << st.tracing_s << ",\n"

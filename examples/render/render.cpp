@@ -26,6 +26,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <sys/resource.h>
+
 #if defined(__x86_64__) || defined(_M_X64)
 #include <x86intrin.h>
 #define RSR_HAVE_TSC 1
@@ -426,6 +428,12 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
     const int tiles_x = (opt.width + tile - 1) / tile, tiles_y = (opt.height + tile - 1) / tile;
     std::atomic<int> tiles_done{0};
     std::atomic<bool> finished{false};
+    auto cpu_seconds = []() {
+        rusage ru{};
+        getrusage(RUSAGE_SELF, &ru);
+        return double(ru.ru_utime.tv_sec) + double(ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    };
+    const double cpu0 = cpu_seconds();
     const auto start = clock_type::now();
     const std::uint64_t tick0 = ticks();
 
@@ -502,6 +510,7 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
     // convert ticks to seconds with the wall clock of the whole loop
     const double sec_per_tick = tick_span > 0 ? wall / static_cast<double>(tick_span) : 0.0;
     out.render_s = wall;
+    out.render_cpu_s = cpu_seconds() - cpu0;
     out.threads = threads;
     out.thread_s = wall * threads;
     out.nx = in.nx;

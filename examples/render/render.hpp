@@ -24,6 +24,7 @@ struct render_options {
 
 struct render_stats {
     double setup_s = 0, render_s = 0;           ///< wall clock: BVH build, image loop
+    double render_cpu_s = 0;                    ///< process CPU time (user + system) of the image loop
     double light_sampling_s = 0, shading_s = 0, tracing_s = 0; ///< thread time (summed over threads)
     double thread_s = 0;                        ///< total thread time inside the image loop
     std::uint64_t camera_rays = 0, shadow_rays = 0, bsdf_rays = 0, shading_points = 0, light_samples = 0,
