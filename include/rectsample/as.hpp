@@ -1,0 +1,400 @@
+// rectsample/as.hpp - Angular Stratification (Pekelis & Hery, Pixar memo 14-01, sec. 3.2).
+//
+// Frame: the light is [x0, x1] x [y0, y1] at height h below p (foot-relative coordinates,
+// rect.hpp). The horizontal angle Theta is the angle the horizontal centre line y = yc
+// subtends at p; that line is at distance Dx = sqrt(yc^2 + h^2) from p, so a point x on it
+// is seen at phi(x) = atan(x / Dx) and Theta = phi(x1) - phi(x0). Likewise Gamma with the
+// vertical centre line x = xc and Dy = sqrt(xc^2 + h^2). Equiangular in x means
+//     x(u) = Dx tan(phi(x0) + u Theta),   density  f_x(x) = Dx / ((Dx^2 + x^2) Theta),
+// (memo eq. 1's pdf_W: sin^2(a + theta) / (Theta |W1| sin a) is the same function of x).
+// The progressive sampler draws x and y independently (eq. 1); the stratified sampler cuts
+// [x0, x1] at x(i / nx) and [y0, y1] at y(j / ny) and jitters uniformly in each cell
+// (Algorithm 1). Derivations, deviations from the memo and measurements: docs/methods/as.md.
+#pragma once
+
+#include "area.hpp"
+#include "detail/as_math.hpp"
+#include "light_sample.hpp"
+#include "rect.hpp"
+
+#include <array>
+
+namespace rectsample {
+
+/// Regime thresholds of AS, decided once per shading point from these and the geometry.
+struct as_params {
+    /// Memo sec. 3.4: if the light's disk ratio r = sqrt(A / pi) / |p - centre| is below this,
+    /// both dimensions are sampled uniformly (pdf = d^2 / (cos theta' w h)).
+    double taylor_eps;
+    /// Per dimension: if the equiangular density varies by less than this (max / min - 1)
+    /// over the light, that dimension is sampled uniformly (the two differ by < this).
+    double uniform_tol;
+    /// Per dimension: if D / max(|x0|, |x1|) is below this, the equiangular density is a spike
+    /// the scalar type cannot resolve (D^2 underflows against x^2): that dimension is uniform.
+    double min_spread;
+
+    template <class S>
+    static constexpr as_params defaults() {
+        if (std::is_same<S, float>::value) return {1.0 / 1024.0, 1.0 / 1048576.0, 9.094947017729282e-13};  // 2^-10, 2^-20, 2^-40
+        return {1e-6, 1e-12, 7.888609052210118e-31};  // 2^-100
+    }
+};
+
+namespace detail {
+
+/// One dimension of AS: the 1-D equiangular distribution on [x0, x1] (or its uniform fallback).
+template <class T>
+struct as_axis {
+    T x0, x1, len;        ///< interval relative to the foot of p; len = the light's side (exact)
+    T D, inv_d;           ///< distance from p to the centre line of this dimension
+    T theta, inv_theta;   ///< angle the centre line subtends at p (memo's Theta / Gamma)
+    T phi_f;              ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
+    T inv_len;
+    mask_t<T> uniform;    ///< fallback: uniform in this dimension (density 1 / len)
+};
+
+/// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
+/// law-of-cosines acos, which loses all digits for small angles).
+template <class T>
+as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& D, const mask_t<T>& force_uniform,
+                        const as_params& prm) {
+    as_axis<T> A;
+    A.x0 = x0;
+    A.x1 = x1;
+    A.len = len;
+    A.D = D;
+    // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1): accurate for every Theta in (0, pi)
+    A.theta = as_atan2(D * len, D * D + x0 * x1);
+    A.phi_f = as_atan2(-x0, D);
+    const T ax0 = abs(x0), ax1 = abs(x1);
+    const T far = vmax(ax0, ax1);
+    const T near = select<T>(x0 < lit<T>(0) && x1 > lit<T>(0), lit<T>(0), vmin(ax0, ax1));
+    // equiangular density ratio max/min = (D^2 + far^2) / (D^2 + near^2)
+    const mask_t<T> flat = far * far - near * near <= lit<T>(prm.uniform_tol) * (D * D + near * near);
+    const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
+    A.uniform = force_uniform || flat || spike || !(A.theta > lit<T>(0)) || !isfinite(A.theta);
+    A.inv_d = lit<T>(1) / D;
+    A.inv_theta = lit<T>(1) / select<T>(A.theta > lit<T>(0), A.theta, lit<T>(1));
+    A.inv_len = lit<T>(1) / len;
+    return A;
+}
+
+/// u in [0, 1] -> foot-relative x and corner-relative a = x - x0 (memo eq. 1, inverse cdf).
+/// x = D tan(phi0 + u Theta) written as a tangent addition anchored at the nearer pole side:
+///   u Theta <= phi_f :  x = D (x0 c + D s) / (D c - x0 s),  (s, c) = sincos(u Theta)
+///   otherwise        :  x = D (x1 c - D s) / (D c + x1 s),  (s, c) = sincos((1 - u) Theta)
+/// Both denominators are sums of non-negative terms where they are used, so x keeps full
+/// relative precision near the ends and absolute precision D*eps near the foot.
+template <class T>
+void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
+    const T w = u * A.theta;
+    const mask_t<T> left = w <= A.phi_f;
+    const T ang = select<T>(left, w, (lit<T>(1) - u) * A.theta);
+    T s, c;
+    as_sincos(ang, s, c);
+    const T e = select<T>(left, A.x0, A.x1);
+    const T g = select<T>(left, A.D, -A.D);
+    const T k = select<T>(left, A.x0, -A.x1);
+    const T xe = A.D * (e * c + g * s) / (A.D * c - k * s);
+    const T xu = A.x0 + u * A.len;
+    T xr = clamp(select<T>(A.uniform, xu, xe), A.x0, A.x1);
+    xr = select<T>(u <= lit<T>(0), A.x0, select<T>(u >= lit<T>(1), A.x1, xr));
+    T ar = select<T>(A.uniform, u * A.len, xr - A.x0);
+    ar = select<T>(u <= lit<T>(0), lit<T>(0), select<T>(u >= lit<T>(1), A.len, ar));
+    x = xr;
+    a = clamp(ar, lit<T>(0), A.len);
+}
+
+/// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W).
+template <class T>
+T as_axis_density(const as_axis<T>& A, const T& x) {
+    const T q = x * A.inv_d;
+    const T fe = A.inv_d * A.inv_theta / (lit<T>(1) + q * q);
+    return select<T>(A.uniform, A.inv_len, fe);
+}
+
+/// The cdf: u of foot-relative x, a = x - x0 (the inverse of as_axis_map).
+/// u Theta = angle between the rays to x0 and x = atan2(D a, D^2 + x x0).
+template <class T>
+T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
+    const T ue = as_atan2(A.D * a, A.D * A.D + x * A.x0) * A.inv_theta;
+    return select<T>(A.uniform, a * A.inv_len, ue);
+}
+
+/// Edges x_k = x(k / n), k = 0..n, by Algorithm 1's incremental tangent addition (lines 23-24),
+/// marched from both ends towards the foot so that no step cancels:
+///   forward  x_{k+1} = D (x_k c + D s) / (D c - x_k s)   while x_k <= 0,
+///   backward x_{k-1} = D (x_k c - D s) / (D c + x_k s)   while x_k >= 0,   (s, c) = sincos(Theta / n).
+template <class T>
+void as_axis_march(const as_axis<T>& A, int n, T* xs) {
+    const T nt = lit<T>(static_cast<long double>(n));
+    const T delta = A.theta / nt;
+    T s, c;
+    as_sincos(delta, s, c);
+    const T Ds = A.D * s, Dc = A.D * c;
+    xs[0] = A.x0;
+    xs[n] = A.x1;
+    for (int k = n - 1; k >= 1; --k) {
+        const T b = xs[k + 1];
+        xs[k] = A.D * (b * c - Ds) / (Dc + b * s);
+    }
+    T f = A.x0;
+    for (int k = 1; k < n; ++k) {
+        f = A.D * (f * c + Ds) / (Dc - f * s);
+        const T kt = lit<T>(static_cast<long double>(k));
+        const T xu = A.x0 + (kt / nt) * A.len;
+        const T xe = select<T>(kt * delta <= A.phi_f, f, xs[k]);
+        xs[k] = vmax(clamp(select<T>(A.uniform, xu, xe), A.x0, A.x1), xs[k - 1]);
+    }
+}
+
+/// The shared per-shading-point setup of both AS samplers.
+template <class T>
+struct as_setup {
+    rect_view<T> v;
+    as_axis<T> ax, ay;
+    T inv_h;
+
+    as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm) : v(light, p) {
+        using VT = value_traits<T>;
+        using W = wide_t<T>;
+        // centre-line offsets in the wide type: (y0 + y1) / 2 in T would cancel to eps * ly,
+        // which is not small against h at grazing incidence
+        auto w = [](const vec3<T>& q) { return vec3<W>{VT::widen(q.x), VT::widen(q.y), VT::widen(q.z)}; };
+        const vec3<W> d = w(p) - w(light.s);
+        const T xc = VT::narrow(VT::widen(light.lx * lit<T>(0.5)) - dot(d, w(light.ux)));
+        const T yc = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
+        const T h = v.f.h;
+        const T hh = h * h;
+        const T dx = sqrt(yc * yc + hh), dy = sqrt(xc * xc + hh);
+        // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2 -> uniform area in both dimensions
+        const T eps = lit<T>(prm.taylor_eps);
+        const mask_t<T> taylor =
+            light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + hh);
+        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, dx, taylor, prm);
+        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, dy, taylor, prm);
+        inv_h = lit<T>(1) / select<T>(v.f.valid, h, lit<T>(1));
+    }
+
+    /// Foot-relative coordinates of where wi meets the light's plane (computed from the
+    /// direction, not as a + x0, to keep precision near the foot).
+    void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
+        x = hit.t * dot(wi, v.ux);
+        y = hit.t * dot(wi, v.uy);
+    }
+};
+
+}  // namespace detail
+
+/// AS, progressive form (memo sec. 3.2, eq. 1): theta ~ U(0, Theta), gamma ~ U(0, Gamma)
+/// independently, mapped to the light along its centre lines.
+template <class T>
+class as_progressive_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+
+    as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
+                           const as_params& prm = as_params::defaults<scalar_t<T>>())
+        : s_(light, p, prm) {}
+
+    mask valid() const { return s_.v.f.valid; }
+
+    /// Memo eq. 1: pdf = f_x(x) f_y(y) d^2 / cos theta' = f_x f_y d^3 / h [1/sr], exact for each regime.
+    light_sample<T> sample(const vec2<T>& u) const {
+        T x, a, y, b;
+        detail::as_axis_map(s_.ax, u.x, x, a);
+        detail::as_axis_map(s_.ay, u.y, y, b);
+        light_sample<T> r;
+        s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
+        const T d = r.distance;
+        r.pdf = (detail::as_axis_density(s_.ax, x) * d) * (detail::as_axis_density(s_.ay, y) * d) * (d * s_.inv_h);
+        r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
+        r.valid = s_.v.f.valid;
+        return detail::sanitize(r);
+    }
+
+    /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
+    T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = s_.v.hit(wi);
+        T x, y;
+        s_.hit_xy(h, wi, x, y);
+        const T t = h.t;
+        const T pdf = (detail::as_axis_density(s_.ax, x) * t) * (detail::as_axis_density(s_.ay, y) * t) * (t * s_.inv_h);
+        return select<T>(h.inside && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = s_.v.hit(wi);
+        T x, y;
+        s_.hit_xy(h, wi, x, y);
+        const T a = clamp(h.a, lit<T>(0), s_.ax.len), b = clamp(h.b, lit<T>(0), s_.ay.len);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        light_inverse<T> r;
+        r.u = {clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
+               clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
+        r.valid = h.inside;
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
+    /// Which dimensions fell back to uniform (for tests and the study).
+    mask uniform_x() const { return s_.ax.uniform; }
+    mask uniform_y() const { return s_.ay.uniform; }
+
+private:
+    detail::as_setup<T> s_;
+};
+
+/// AS, stratified form (memo sec. 3.2, Algorithm 1): nx x ny equiangular cells, one jitter,
+/// uniform in area, in each.
+template <class T>
+class as_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+    /// sample_all marches edges into buffers of this many cells per side; beyond, it computes
+    /// every cell's edges directly.
+    static constexpr int max_march = 64;
+
+    as_sampler(const rect<T>& light, const vec3<T>& p, int nx, int ny,
+               const as_params& prm = as_params::defaults<scalar_t<T>>())
+        : s_(light, p, prm), nx_(nx > 0 ? nx : 1), ny_(ny > 0 ? ny : 1),
+          ntx_(lit<T>(static_cast<long double>(nx_))), nty_(lit<T>(static_cast<long double>(ny_))),
+          weight_(lit<T>(1) / lit<T>(static_cast<long double>(nx_) * static_cast<long double>(ny_))),
+          ok_(nx > 0 && ny > 0) {}
+
+    mask valid() const { return s_.v.f.valid && mask(ok_); }
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
+
+    /// Sample of cell (i, j) jittered by xi in [0,1)^2. pdf = the stratified mixture's density
+    /// there, Algorithm 1 line 40: d^2 / (cos theta' Lx Ly N) [1/sr].
+    light_sample<T> sample(int i, int j, const vec2<T>& xi) const {
+        return cell_sample(lit<T>(static_cast<long double>(i)), lit<T>(static_cast<long double>(j)), xi);
+    }
+
+    /// u in [0,1)^2 -> cell (floor(u nx), floor(u ny)) jittered by the fractional parts: the
+    /// same mixture as one sample(i, j, xi) per cell, as a map the generic harness can use.
+    light_sample<T> sample(const vec2<T>& u) const {
+        T i, j, fx, fy;
+        split(u.x, ntx_, i, fx);
+        split(u.y, nty_, j, fy);
+        return cell_sample(i, j, {fx, fy});
+    }
+
+    /// All nx * ny cells like Algorithm 1 (x outer, y inner; cell edges by tangent addition),
+    /// calling f(light_sample, weight = 1 / N) with jitter pairs from next().
+    template <class Next, class F>
+    void sample_all(Next&& next, F&& f) const {
+        if (nx_ > max_march || ny_ > max_march) {
+            for (int i = 0; i < nx_; ++i)
+                for (int j = 0; j < ny_; ++j) f(sample(i, j, next()), weight_);
+            return;
+        }
+        std::array<T, max_march + 1> ex, ey;
+        std::array<T, max_march> cy;
+        detail::as_axis_march(s_.ax, nx_, ex.data());
+        detail::as_axis_march(s_.ay, ny_, ey.data());
+        for (int j = 0; j < ny_; ++j) cy[idx(j)] = lit<T>(1) / ((ey[idx(j + 1)] - ey[idx(j)]) * nty_);
+        const mask ok = valid();
+        for (int i = 0; i < nx_; ++i) {
+            const T x_lo = ex[idx(i)], lx_i = ex[idx(i + 1)] - x_lo;
+            const T cx = s_.inv_h / (lx_i * ntx_);
+            for (int j = 0; j < ny_; ++j) {
+                const vec2<T> xi = next();
+                const T y_lo = ey[idx(j)], ly_j = ey[idx(j + 1)] - y_lo;
+                f(finish(x_lo + xi.x * lx_i, y_lo + xi.y * ly_j, cx * cy[idx(j)], ok), weight_);
+            }
+        }
+    }
+
+    /// Density of wi w.r.t. solid angle: the mixture density of the cell wi hits (for MIS).
+    T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = s_.v.hit(wi);
+        T x, y, xlo, xhi, ylo, yhi, i, j;
+        locate(h, wi, x, y, i, j, xlo, xhi, ylo, yhi);
+        const T t = h.t;
+        const T pdf = (t / ((xhi - xlo) * ntx_)) * (t / ((yhi - ylo) * nty_)) * (t * s_.inv_h);
+        return select<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = s_.v.hit(wi);
+        T x, y, xlo, xhi, ylo, yhi, i, j;
+        locate(h, wi, x, y, i, j, xlo, xhi, ylo, yhi);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        const T fx = clamp((x - xlo) / (xhi - xlo), lit<T>(0), top);
+        const T fy = clamp((y - ylo) / (yhi - ylo), lit<T>(0), top);
+        light_inverse<T> r;
+        r.u = {clamp((i + fx) / ntx_, lit<T>(0), top), clamp((j + fy) / nty_, lit<T>(0), top)};
+        r.valid = h.inside && valid();
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
+    mask uniform_x() const { return s_.ax.uniform; }
+    mask uniform_y() const { return s_.ay.uniform; }
+
+private:
+    static std::size_t idx(int k) { return static_cast<std::size_t>(k); }
+
+    /// u -> cell index (as T, in [0, n-1]) and position in the cell, in [0, 1).
+    static void split(const T& u, const T& n, T& cell, T& frac) {
+        using std::floor;
+        const T t = u * n;
+        cell = clamp(floor(t), lit<T>(0), n - lit<T>(1));
+        frac = clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
+    }
+
+    /// Edges of cell c of an axis: x(c / n), x((c + 1) / n).
+    static void edges(const detail::as_axis<T>& A, const T& c, const T& n, T& lo, T& hi) {
+        T a;
+        detail::as_axis_map(A, c / n, lo, a);
+        detail::as_axis_map(A, (c + lit<T>(1)) / n, hi, a);
+    }
+
+    light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
+        T xlo, xhi, ylo, yhi;
+        edges(s_.ax, i, ntx_, xlo, xhi);
+        edges(s_.ay, j, nty_, ylo, yhi);
+        const T lx = xhi - xlo, ly = yhi - ylo;
+        const T c = s_.inv_h / (lx * ntx_ * ly * nty_);
+        const mask ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
+        return finish(xlo + xi.x * lx, ylo + xi.y * ly, c, ok);
+    }
+
+    /// Point at foot-relative (x, y); pdf = d^3 * c with c = 1 / (h Lx Ly N).
+    light_sample<T> finish(const T& xr, const T& yr, const T& c, const mask& ok) const {
+        const T x = clamp(xr, s_.ax.x0, s_.ax.x1), y = clamp(yr, s_.ay.x0, s_.ay.x1);
+        const T a = clamp(x - s_.ax.x0, lit<T>(0), s_.ax.len), b = clamp(y - s_.ay.x0, lit<T>(0), s_.ay.len);
+        light_sample<T> r;
+        s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
+        const T d = r.distance;
+        r.pdf = d * d * d * c;
+        r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
+        r.valid = ok;
+        return detail::sanitize(r);
+    }
+
+    /// Hit point of wi, its cell and the cell's edges.
+    void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& i, T& j, T& xlo, T& xhi, T& ylo,
+                T& yhi) const {
+        s_.hit_xy(h, wi, x, y);
+        const T a = clamp(h.a, lit<T>(0), s_.ax.len), b = clamp(h.b, lit<T>(0), s_.ay.len);
+        T fx, fy;
+        split(detail::as_axis_cdf(s_.ax, x, a), ntx_, i, fx);
+        split(detail::as_axis_cdf(s_.ay, y, b), nty_, j, fy);
+        edges(s_.ax, i, ntx_, xlo, xhi);
+        edges(s_.ay, j, nty_, ylo, yhi);
+    }
+
+    detail::as_setup<T> s_;
+    int nx_, ny_;
+    T ntx_, nty_, weight_;
+    bool ok_;
+};
+
+}  // namespace rectsample
