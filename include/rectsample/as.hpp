@@ -32,11 +32,15 @@ struct as_params {
     /// Per dimension: if D / max(|x0|, |x1|) is below this, the equiangular density is a spike
     /// the scalar type cannot resolve (D^2 underflows against x^2): that dimension is uniform.
     double min_spread;
+    /// Which line each angle is measured along. 0: the light's centre lines (the memo's
+    /// W1/W2/H1/H2). k > 0: the centre line, but no farther from p than k times the nearest
+    /// line of the light parallel to it (bounds the estimator's weights near the foot of p).
+    double near_lines;
 
     template <class S>
     static constexpr as_params defaults() {
-        if (std::is_same<S, float>::value) return {1.0 / 1024.0, 1.0 / 1048576.0, 9.094947017729282e-13};  // 2^-10, 2^-20, 2^-40
-        return {1e-6, 1e-12, 7.888609052210118e-31};  // 2^-100
+        if (std::is_same<S, float>::value) return {1.0 / 1024.0, 1.0 / 1048576.0, 9.094947017729282e-13, 1.0};  // 2^-10, 2^-20, 2^-40
+        return {1e-6, 1e-12, 7.888609052210118e-31, 1.0};  // 2^-100
     }
 };
 
@@ -81,10 +85,14 @@ as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& D, cons
 
 /// u in [0, 1] -> foot-relative x and corner-relative a = x - x0 (memo eq. 1, inverse cdf).
 /// x = D tan(phi0 + u Theta) written as a tangent addition anchored at the nearer pole side:
-///   u Theta <= phi_f :  x = D (x0 c + D s) / (D c - x0 s),  (s, c) = sincos(u Theta)
-///   otherwise        :  x = D (x1 c - D s) / (D c + x1 s),  (s, c) = sincos((1 - u) Theta)
-/// Both denominators are sums of non-negative terms where they are used, so x keeps full
-/// relative precision near the ends and absolute precision D*eps near the foot.
+///   u Theta <= phi_f :  x = D (x0 c + D s) / q,  a = (D^2 + x0^2) s / q,        q = D c - x0 s,
+///                       (s, c) = sincos(u Theta)
+///   otherwise        :  x = D (x1 c - D s) / q,  a = len - (D^2 + x1^2) s / q,  q = D c + x1 s,
+///                       (s, c) = sincos((1 - u) Theta)
+/// (the memo's law-of-sines step, Algorithm 1 line 24, from either end). Both q are sums of
+/// non-negative terms where used, so x keeps full relative precision near the ends and
+/// absolute precision D*eps near the foot, and a never comes from x - x0 (which would lose
+/// everything for a small light far from the foot).
 template <class T>
 void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
     const T w = u * A.theta;
@@ -95,14 +103,25 @@ void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
     const T e = select<T>(left, A.x0, A.x1);
     const T g = select<T>(left, A.D, -A.D);
     const T k = select<T>(left, A.x0, -A.x1);
-    const T xe = A.D * (e * c + g * s) / (A.D * c - k * s);
+    const T inv_q = lit<T>(1) / (A.D * c - k * s);
+    const T xe = A.D * (e * c + g * s) * inv_q;
+    const T de = (A.D * A.D + e * e) * s * inv_q;  // distance from the anchor end
+    const T ae = select<T>(left, de, A.len - de);
     const T xu = A.x0 + u * A.len;
     T xr = clamp(select<T>(A.uniform, xu, xe), A.x0, A.x1);
     xr = select<T>(u <= lit<T>(0), A.x0, select<T>(u >= lit<T>(1), A.x1, xr));
-    T ar = select<T>(A.uniform, u * A.len, xr - A.x0);
+    T ar = select<T>(A.uniform, u * A.len, ae);
     ar = select<T>(u <= lit<T>(0), lit<T>(0), select<T>(u >= lit<T>(1), A.len, ar));
     x = xr;
     a = clamp(ar, lit<T>(0), A.len);
+}
+
+/// Width of the cell [lo, hi] from whichever coordinate is more precise there: foot-relative
+/// x near the foot of p, corner-relative a elsewhere (a small light far away).
+template <class T>
+T as_width(const as_axis<T>& A, const T& xlo, const T& xhi, const T& alo, const T& ahi) {
+    const mask_t<T> by_x = vmax(abs(xlo), abs(xhi)) < A.len;
+    return select<T>(by_x, xhi - xlo, ahi - alo);
 }
 
 /// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W).
@@ -121,30 +140,43 @@ T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
     return select<T>(A.uniform, a * A.inv_len, ue);
 }
 
-/// Edges x_k = x(k / n), k = 0..n, by Algorithm 1's incremental tangent addition (lines 23-24),
-/// marched from both ends towards the foot so that no step cancels:
-///   forward  x_{k+1} = D (x_k c + D s) / (D c - x_k s)   while x_k <= 0,
-///   backward x_{k-1} = D (x_k c - D s) / (D c + x_k s)   while x_k >= 0,   (s, c) = sincos(Theta / n).
+/// Edges x_k = x(k / n), k = 0..n (foot-relative) and a_k (corner-relative), by Algorithm 1's
+/// incremental tangent addition (lines 23-24), marched from both ends towards the foot so
+/// that no step cancels; (s, c) = sincos(Theta / n):
+///   forward  (x_k <= 0): q = D c - x_k s, x_{k+1} = D (x_k c + D s) / q, a_{k+1} = a_k + (D^2 + x_k^2) s / q
+///   backward (x_k >= 0): q = D c + x_k s, x_{k-1} = D (x_k c - D s) / q, b_{k-1} = b_k + (D^2 + x_k^2) s / q
+/// with b = x1 - x = len - a: the cell widths come out of the step, never from x - x0.
 template <class T>
-void as_axis_march(const as_axis<T>& A, int n, T* xs) {
+void as_axis_march(const as_axis<T>& A, int n, T* xs, T* as) {
     const T nt = lit<T>(static_cast<long double>(n));
     const T delta = A.theta / nt;
     T s, c;
     as_sincos(delta, s, c);
-    const T Ds = A.D * s, Dc = A.D * c;
+    const T Ds = A.D * s, Dc = A.D * c, DD = A.D * A.D;
     xs[0] = A.x0;
+    as[0] = lit<T>(0);
     xs[n] = A.x1;
+    as[n] = A.len;
+    T xb = A.x1, bb = lit<T>(0);
     for (int k = n - 1; k >= 1; --k) {
-        const T b = xs[k + 1];
-        xs[k] = A.D * (b * c - Ds) / (Dc + b * s);
+        const T inv = lit<T>(1) / (Dc + xb * s);
+        bb = bb + (DD + xb * xb) * s * inv;
+        xb = A.D * (xb * c - Ds) * inv;
+        xs[k] = xb;
+        as[k] = A.len - bb;
     }
-    T f = A.x0;
+    T xf = A.x0, af = lit<T>(0);
     for (int k = 1; k < n; ++k) {
-        f = A.D * (f * c + Ds) / (Dc - f * s);
+        const T inv = lit<T>(1) / (Dc - xf * s);
+        af = af + (DD + xf * xf) * s * inv;
+        xf = A.D * (xf * c + Ds) * inv;
         const T kt = lit<T>(static_cast<long double>(k));
-        const T xu = A.x0 + (kt / nt) * A.len;
-        const T xe = select<T>(kt * delta <= A.phi_f, f, xs[k]);
-        xs[k] = vmax(clamp(select<T>(A.uniform, xu, xe), A.x0, A.x1), xs[k - 1]);
+        const mask_t<T> fwd = kt * delta <= A.phi_f;
+        const T au = (kt / nt) * A.len;
+        const T xk = select<T>(A.uniform, A.x0 + au, select<T>(fwd, xf, xs[k]));
+        const T ak = select<T>(A.uniform, au, select<T>(fwd, af, as[k]));
+        xs[k] = vmax(clamp(xk, A.x0, A.x1), xs[k - 1]);
+        as[k] = vmax(clamp(ak, lit<T>(0), A.len), as[k - 1]);
     }
 }
 
@@ -166,7 +198,13 @@ struct as_setup {
         const T yc = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
         const T h = v.f.h;
         const T hh = h * h;
-        const T dx = sqrt(yc * yc + hh), dy = sqrt(xc * xc + hh);
+        T dx = sqrt(yc * yc + hh), dy = sqrt(xc * xc + hh);
+        if (prm.near_lines > 0) {
+            const T k = lit<T>(prm.near_lines);
+            const T yn = clamp(lit<T>(0), v.f.y0, v.f.y1), xn = clamp(lit<T>(0), v.f.x0, v.f.x1);
+            dx = vmin(dx, k * sqrt(yn * yn + hh));
+            dy = vmin(dy, k * sqrt(xn * xn + hh));
+        }
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2 -> uniform area in both dimensions
         const T eps = lit<T>(prm.taylor_eps);
         const mask_t<T> taylor =
@@ -293,19 +331,23 @@ public:
                 for (int j = 0; j < ny_; ++j) f(sample(i, j, next()), weight_);
             return;
         }
-        std::array<T, max_march + 1> ex, ey;
-        std::array<T, max_march> cy;
-        detail::as_axis_march(s_.ax, nx_, ex.data());
-        detail::as_axis_march(s_.ay, ny_, ey.data());
-        for (int j = 0; j < ny_; ++j) cy[idx(j)] = lit<T>(1) / ((ey[idx(j + 1)] - ey[idx(j)]) * nty_);
+        std::array<T, max_march + 1> ex, ea, ey, eb;
+        std::array<T, max_march> wy, cy;
+        detail::as_axis_march(s_.ax, nx_, ex.data(), ea.data());
+        detail::as_axis_march(s_.ay, ny_, ey.data(), eb.data());
+        for (int j = 0; j < ny_; ++j) {
+            wy[idx(j)] = detail::as_width(s_.ay, ey[idx(j)], ey[idx(j + 1)], eb[idx(j)], eb[idx(j + 1)]);
+            cy[idx(j)] = lit<T>(1) / (wy[idx(j)] * nty_);
+        }
         const mask ok = valid();
         for (int i = 0; i < nx_; ++i) {
-            const T x_lo = ex[idx(i)], lx_i = ex[idx(i + 1)] - x_lo;
-            const T cx = s_.inv_h / (lx_i * ntx_);
+            const cell cx{ex[idx(i)], ea[idx(i)],
+                          detail::as_width(s_.ax, ex[idx(i)], ex[idx(i + 1)], ea[idx(i)], ea[idx(i + 1)])};
+            const T kx = s_.inv_h / (cx.w * ntx_);
             for (int j = 0; j < ny_; ++j) {
                 const vec2<T> xi = next();
-                const T y_lo = ey[idx(j)], ly_j = ey[idx(j + 1)] - y_lo;
-                f(finish(x_lo + xi.x * lx_i, y_lo + xi.y * ly_j, cx * cy[idx(j)], ok), weight_);
+                const cell cyj{ey[idx(j)], eb[idx(j)], wy[idx(j)]};
+                f(finish(cx, cyj, xi, kx * cy[idx(j)], ok), weight_);
             }
         }
     }
@@ -313,21 +355,23 @@ public:
     /// Density of wi w.r.t. solid angle: the mixture density of the cell wi hits (for MIS).
     T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = s_.v.hit(wi);
-        T x, y, xlo, xhi, ylo, yhi, i, j;
-        locate(h, wi, x, y, i, j, xlo, xhi, ylo, yhi);
+        T x, y, a, b, i, j;
+        cell cx, cy;
+        locate(h, wi, x, y, a, b, i, j, cx, cy);
         const T t = h.t;
-        const T pdf = (t / ((xhi - xlo) * ntx_)) * (t / ((yhi - ylo) * nty_)) * (t * s_.inv_h);
+        const T pdf = (t / (cx.w * ntx_)) * (t / (cy.w * nty_)) * (t * s_.inv_h);
         return select<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
     light_inverse<T> invert(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = s_.v.hit(wi);
-        T x, y, xlo, xhi, ylo, yhi, i, j;
-        locate(h, wi, x, y, i, j, xlo, xhi, ylo, yhi);
+        T x, y, a, b, i, j;
+        cell cx, cy;
+        locate(h, wi, x, y, a, b, i, j, cx, cy);
         const T top = lit<T>(one_minus_epsilon<T>());
-        const T fx = clamp((x - xlo) / (xhi - xlo), lit<T>(0), top);
-        const T fy = clamp((y - ylo) / (yhi - ylo), lit<T>(0), top);
+        const T fx = clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
+        const T fy = clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
         light_inverse<T> r;
         r.u = {clamp((i + fx) / ntx_, lit<T>(0), top), clamp((j + fy) / nty_, lit<T>(0), top)};
         r.valid = h.inside && valid();
@@ -349,46 +393,56 @@ private:
         frac = clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
     }
 
-    /// Edges of cell c of an axis: x(c / n), x((c + 1) / n).
-    static void edges(const detail::as_axis<T>& A, const T& c, const T& n, T& lo, T& hi) {
-        T a;
-        detail::as_axis_map(A, c / n, lo, a);
-        detail::as_axis_map(A, (c + lit<T>(1)) / n, hi, a);
+    /// One dimension of a cell: lower edge (foot- and corner-relative) and width.
+    struct cell {
+        T x, a, w;
+    };
+
+    /// Cell c of an axis: edges x(c / n) and x((c + 1) / n).
+    static cell edges(const detail::as_axis<T>& A, const T& c, const T& n) {
+        T xlo, alo, xhi, ahi;
+        detail::as_axis_map(A, c / n, xlo, alo);
+        detail::as_axis_map(A, (c + lit<T>(1)) / n, xhi, ahi);
+        return {xlo, alo, detail::as_width(A, xlo, xhi, alo, ahi)};
+    }
+
+    /// Position of (x, a) within the cell, in [0, 1], from the same coordinate as the width.
+    static T in_cell(const detail::as_axis<T>& A, const cell& k, const T& x, const T& a) {
+        const mask_t<T> by_x = abs(x) < A.len;
+        return select<T>(by_x, x - k.x, a - k.a) / k.w;
     }
 
     light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
-        T xlo, xhi, ylo, yhi;
-        edges(s_.ax, i, ntx_, xlo, xhi);
-        edges(s_.ay, j, nty_, ylo, yhi);
-        const T lx = xhi - xlo, ly = yhi - ylo;
-        const T c = s_.inv_h / (lx * ntx_ * ly * nty_);
+        const cell cx = edges(s_.ax, i, ntx_), cy = edges(s_.ay, j, nty_);
+        const T k = s_.inv_h / (cx.w * ntx_ * cy.w * nty_);
         const mask ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
-        return finish(xlo + xi.x * lx, ylo + xi.y * ly, c, ok);
+        return finish(cx, cy, xi, k, ok);
     }
 
-    /// Point at foot-relative (x, y); pdf = d^3 * c with c = 1 / (h Lx Ly N).
-    light_sample<T> finish(const T& xr, const T& yr, const T& c, const mask& ok) const {
-        const T x = clamp(xr, s_.ax.x0, s_.ax.x1), y = clamp(yr, s_.ay.x0, s_.ay.x1);
-        const T a = clamp(x - s_.ax.x0, lit<T>(0), s_.ax.len), b = clamp(y - s_.ay.x0, lit<T>(0), s_.ay.len);
+    /// The point at jitter xi in the cell; pdf = d^3 * k with k = 1 / (h Lx Ly N).
+    light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
+        const T x = clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1), y = clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
+        const T a = clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len), b = clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;
-        r.pdf = d * d * d * c;
+        r.pdf = d * d * d * k;
         r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
         r.valid = ok;
         return detail::sanitize(r);
     }
 
     /// Hit point of wi, its cell and the cell's edges.
-    void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& i, T& j, T& xlo, T& xhi, T& ylo,
-                T& yhi) const {
+    void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& a, T& b, T& i, T& j, cell& cx,
+                cell& cy) const {
         s_.hit_xy(h, wi, x, y);
-        const T a = clamp(h.a, lit<T>(0), s_.ax.len), b = clamp(h.b, lit<T>(0), s_.ay.len);
+        a = clamp(h.a, lit<T>(0), s_.ax.len);
+        b = clamp(h.b, lit<T>(0), s_.ay.len);
         T fx, fy;
         split(detail::as_axis_cdf(s_.ax, x, a), ntx_, i, fx);
         split(detail::as_axis_cdf(s_.ay, y, b), nty_, j, fy);
-        edges(s_.ax, i, ntx_, xlo, xhi);
-        edges(s_.ay, j, nty_, ylo, yhi);
+        cx = edges(s_.ax, i, ntx_);
+        cy = edges(s_.ay, j, nty_);
     }
 
     detail::as_setup<T> s_;
