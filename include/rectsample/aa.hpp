@@ -18,6 +18,7 @@
 #pragma once
 
 #include "area.hpp"
+#include "detail/as_math.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
 
@@ -63,7 +64,7 @@ public:
         dy_ = light.ly / nt;
         inv_area_ = lit<T>(1) / (light.lx * light.ly);
         cell_area_ = dx_ * dy_;
-        const T rmin = vmin(dx_, dy_) * lit<T>(0.5);
+        const T rmin = detail::as_min(dx_, dy_) * lit<T>(0.5);
         k_ = prm.memo ? rmin * rmin : cell_area_ * lit<T>(0.31830988618379067154L);  // R^2
         oblique_ = !prm.memo;
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2
@@ -71,7 +72,7 @@ public:
         const T eps = lit<T>(prm.taylor_eps);
         taylor_ = light.lx * light.ly <
                   lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v_.f.h * v_.f.h);
-        inv_h_ = lit<T>(1) / select<T>(v_.f.valid, v_.f.h, lit<T>(1));
+        inv_h_ = lit<T>(1) / detail::as_sel<T>(v_.f.valid, v_.f.h, lit<T>(1));
     }
 
     mask valid() const { return v_.f.valid && mask(ok_); }
@@ -80,8 +81,8 @@ public:
     /// Cell (i, j) jittered by xi (memo sec. 3.1 steps 1-2) and its weight omega(C_k) (step 3, eq. 2).
     aa_sample<T> sample(int i, int j, const vec2<T>& xi) const {
         const T fi = lit<T>(static_cast<long double>(i)), fj = lit<T>(static_cast<long double>(j));
-        const T a = clamp((fi + xi.x) * dx_, lit<T>(0), dx_ * lit<T>(static_cast<long double>(n_)));
-        const T b = clamp((fj + xi.y) * dy_, lit<T>(0), dy_ * lit<T>(static_cast<long double>(n_)));
+        const T a = detail::as_clamp((fi + xi.x) * dx_, lit<T>(0), dx_ * lit<T>(static_cast<long double>(n_)));
+        const T b = detail::as_clamp((fj + xi.y) * dy_, lit<T>(0), dy_ * lit<T>(static_cast<long double>(n_)));
         aa_sample<T> r;
         r.ls = point(a, b, valid() && mask(i >= 0 && i < n_ && j >= 0 && j < n_));
         // cell centre relative to the foot of p
@@ -92,8 +93,8 @@ public:
         const T disk = oblique_ ? omega * v_.f.h / dc : omega;
         const T d = r.ls.distance;
         const T area_w = cell_area_ * v_.f.h / (d * d * d);  // sec. 3.4: |B_k| cos theta' / d^2
-        r.weight = select<T>(r.ls.valid, select<T>(taylor_, area_w, disk), lit<T>(0));
-        r.weight = select<T>(isfinite(r.weight), r.weight, lit<T>(0));
+        r.weight = detail::as_sel<T>(r.ls.valid, detail::as_sel<T>(taylor_, area_w, disk), lit<T>(0));
+        r.weight = detail::as_sel<T>(isfinite(r.weight), r.weight, lit<T>(0));
         return r;
     }
 
@@ -107,7 +108,7 @@ public:
     T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = v_.hit(wi);
         const T pdf = h.t * h.t * inv_area_ / h.cos_light;
-        return select<T>(h.inside && valid() && isfinite(pdf), pdf, lit<T>(0));
+        return detail::as_sel<T>(h.inside && valid() && isfinite(pdf), pdf, lit<T>(0));
     }
 
     /// Inverse of the u-form.
@@ -115,7 +116,7 @@ public:
         const detail::plane_hit<T> h = v_.hit(wi);
         light_inverse<T> r;
         const T top = lit<T>(one_minus_epsilon<T>());
-        r.u = {clamp(h.a / v_.lx, lit<T>(0), top), clamp(h.b / v_.ly, lit<T>(0), top)};
+        r.u = {detail::as_clamp(h.a / v_.lx, lit<T>(0), top), detail::as_clamp(h.b / v_.ly, lit<T>(0), top)};
         r.valid = h.inside && valid();
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;

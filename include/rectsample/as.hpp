@@ -50,8 +50,8 @@ namespace detail {
 template <class T>
 struct as_axis {
     T x0, x1, len;        ///< interval relative to the foot of p; len = the light's side (exact)
-    T D, inv_d;           ///< distance from p to the centre line of this dimension
-    T theta, inv_theta;   ///< angle the centre line subtends at p (memo's Theta / Gamma)
+    T D;                  ///< distance from p to the line the angle is measured along
+    T theta;              ///< angle that line subtends at p (memo's Theta / Gamma)
     T phi_f;              ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
     T inv_len;
     mask_t<T> uniform;    ///< fallback: uniform in this dimension (density 1 / len)
@@ -60,26 +60,24 @@ struct as_axis {
 /// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
 /// law-of-cosines acos, which loses all digits for small angles).
 template <class T>
-as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& D, const mask_t<T>& force_uniform,
-                        const as_params& prm) {
+RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D, const T& theta,
+                        const T& phi_f, const mask_t<T>& force_uniform, const as_params& prm) {
     as_axis<T> A;
     A.x0 = x0;
     A.x1 = x1;
     A.len = len;
     A.D = D;
+    A.inv_len = inv_len;
     // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1): accurate for every Theta in (0, pi)
-    A.theta = as_atan2(D * len, D * D + x0 * x1);
-    A.phi_f = as_atan2(-x0, D);
+    A.theta = theta;
+    A.phi_f = phi_f;
     const T ax0 = abs(x0), ax1 = abs(x1);
-    const T far = vmax(ax0, ax1);
-    const T near = select<T>(x0 < lit<T>(0) && x1 > lit<T>(0), lit<T>(0), vmin(ax0, ax1));
+    const T far = detail::as_max(ax0, ax1);
+    const T near = detail::as_sel<T>(x0 < lit<T>(0) && x1 > lit<T>(0), lit<T>(0), detail::as_min(ax0, ax1));
     // equiangular density ratio max/min = (D^2 + far^2) / (D^2 + near^2)
     const mask_t<T> flat = far * far - near * near <= lit<T>(prm.uniform_tol) * (D * D + near * near);
     const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
     A.uniform = force_uniform || flat || spike || !(A.theta > lit<T>(0)) || !isfinite(A.theta);
-    A.inv_d = lit<T>(1) / D;
-    A.inv_theta = lit<T>(1) / select<T>(A.theta > lit<T>(0), A.theta, lit<T>(1));
-    A.inv_len = lit<T>(1) / len;
     return A;
 }
 
@@ -94,50 +92,89 @@ as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& D, cons
 /// absolute precision D*eps near the foot, and a never comes from x - x0 (which would lose
 /// everything for a small light far from the foot).
 template <class T>
-void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
+struct as_map_step {
+    T num_x, num_a, q;
+    mask_t<T> left;
+};
+
+template <class T>
+RECTSAMPLE_AS_INLINE as_map_step<T> as_axis_map_begin(const as_axis<T>& A, const T& u) {
     const T w = u * A.theta;
-    const mask_t<T> left = w <= A.phi_f;
-    const T ang = select<T>(left, w, (lit<T>(1) - u) * A.theta);
+    as_map_step<T> m;
+    m.left = w <= A.phi_f;
+    const T ang = detail::as_sel<T>(m.left, w, (lit<T>(1) - u) * A.theta);
     T s, c;
     as_sincos(ang, s, c);
-    const T e = select<T>(left, A.x0, A.x1);
-    const T g = select<T>(left, A.D, -A.D);
-    const T k = select<T>(left, A.x0, -A.x1);
-    const T inv_q = lit<T>(1) / (A.D * c - k * s);
-    const T xe = A.D * (e * c + g * s) * inv_q;
-    const T de = (A.D * A.D + e * e) * s * inv_q;  // distance from the anchor end
-    const T ae = select<T>(left, de, A.len - de);
+    const T e = detail::as_sel<T>(m.left, A.x0, A.x1);
+    const T g = detail::as_sel<T>(m.left, A.D, -A.D);
+    const T k = detail::as_sel<T>(m.left, A.x0, -A.x1);
+    m.q = detail::as_sel<T>(A.uniform, lit<T>(1), A.D * c - k * s);
+    m.num_x = A.D * (e * c + g * s);
+    m.num_a = (A.D * A.D + e * e) * s;  // distance from the anchor end, times q
+    return m;
+}
+
+template <class T>
+RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const as_map_step<T>& m, const T& inv_q, T& x, T& a) {
+    const T xe = m.num_x * inv_q;
+    const T de = m.num_a * inv_q;
+    const T ae = detail::as_sel<T>(m.left, de, A.len - de);
     const T xu = A.x0 + u * A.len;
-    T xr = clamp(select<T>(A.uniform, xu, xe), A.x0, A.x1);
-    xr = select<T>(u <= lit<T>(0), A.x0, select<T>(u >= lit<T>(1), A.x1, xr));
-    T ar = select<T>(A.uniform, u * A.len, ae);
-    ar = select<T>(u <= lit<T>(0), lit<T>(0), select<T>(u >= lit<T>(1), A.len, ar));
+    T xr = detail::as_clamp(detail::as_sel<T>(A.uniform, xu, xe), A.x0, A.x1);
+    xr = detail::as_sel<T>(u <= lit<T>(0), A.x0, detail::as_sel<T>(u >= lit<T>(1), A.x1, xr));
+    T ar = detail::as_sel<T>(A.uniform, u * A.len, ae);
+    ar = detail::as_sel<T>(u <= lit<T>(0), lit<T>(0), detail::as_sel<T>(u >= lit<T>(1), A.len, ar));
     x = xr;
-    a = clamp(ar, lit<T>(0), A.len);
+    a = detail::as_clamp(ar, lit<T>(0), A.len);
+}
+
+template <class T>
+RECTSAMPLE_AS_INLINE void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
+    const as_map_step<T> m = as_axis_map_begin(A, u);
+    as_axis_map_end(A, u, m, lit<T>(1) / m.q, x, a);
+}
+
+/// Both dimensions at once: one division for the two maps (q is a length, q_x q_y cannot overflow).
+template <class T>
+RECTSAMPLE_AS_INLINE void as_map2(const as_axis<T>& X, const as_axis<T>& Y, const vec2<T>& u, T& x, T& a, T& y, T& b) {
+    const as_map_step<T> mx = as_axis_map_begin(X, u.x), my = as_axis_map_begin(Y, u.y);
+    const T inv = lit<T>(1) / (mx.q * my.q);
+    as_axis_map_end(X, u.x, mx, my.q * inv, x, a);
+    as_axis_map_end(Y, u.y, my, mx.q * inv, y, b);
 }
 
 /// Width of the cell [lo, hi] from whichever coordinate is more precise there: foot-relative
 /// x near the foot of p, corner-relative a elsewhere (a small light far away).
 template <class T>
-T as_width(const as_axis<T>& A, const T& xlo, const T& xhi, const T& alo, const T& ahi) {
-    const mask_t<T> by_x = vmax(abs(xlo), abs(xhi)) < A.len;
-    return select<T>(by_x, xhi - xlo, ahi - alo);
+RECTSAMPLE_AS_INLINE T as_width(const as_axis<T>& A, const T& xlo, const T& xhi, const T& alo, const T& ahi) {
+    const mask_t<T> by_x = detail::as_max(abs(xlo), abs(xhi)) < A.len;
+    return detail::as_sel<T>(by_x, xhi - xlo, ahi - alo);
 }
 
-/// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W).
+/// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W),
+/// as num / den so that the two dimensions and the solid-angle factor share one division:
+/// equiangular D / ((D^2 + x^2) Theta), uniform 1 / len.
 template <class T>
-T as_axis_density(const as_axis<T>& A, const T& x) {
-    const T q = x * A.inv_d;
-    const T fe = A.inv_d * A.inv_theta / (lit<T>(1) + q * q);
-    return select<T>(A.uniform, A.inv_len, fe);
+RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, T& den) {
+    num = detail::as_sel<T>(A.uniform, lit<T>(1), A.D);
+    den = detail::as_sel<T>(A.uniform, A.len, (A.D * A.D + x * x) * A.theta);
+}
+
+/// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division.
+template <class T>
+RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t, const T& h) {
+    T nx, dx, ny, dy;
+    as_axis_density(X, x, nx, dx);
+    as_axis_density(Y, y, ny, dy);
+    return (t * nx) * (t * ny) * t / (dx * dy * h);
 }
 
 /// The cdf: u of foot-relative x, a = x - x0 (the inverse of as_axis_map).
 /// u Theta = angle between the rays to x0 and x = atan2(D a, D^2 + x x0).
 template <class T>
-T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
-    const T ue = as_atan2(A.D * a, A.D * A.D + x * A.x0) * A.inv_theta;
-    return select<T>(A.uniform, a * A.inv_len, ue);
+RECTSAMPLE_AS_INLINE T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
+    const T ue = as_atan2(A.D * a, A.D * A.D + x * A.x0) / A.theta;
+    return detail::as_sel<T>(A.uniform, a * A.inv_len, ue);
 }
 
 /// Edges x_k = x(k / n), k = 0..n (foot-relative) and a_k (corner-relative), by Algorithm 1's
@@ -173,10 +210,10 @@ void as_axis_march(const as_axis<T>& A, int n, T* xs, T* as) {
         const T kt = lit<T>(static_cast<long double>(k));
         const mask_t<T> fwd = kt * delta <= A.phi_f;
         const T au = (kt / nt) * A.len;
-        const T xk = select<T>(A.uniform, A.x0 + au, select<T>(fwd, xf, xs[k]));
-        const T ak = select<T>(A.uniform, au, select<T>(fwd, af, as[k]));
-        xs[k] = vmax(clamp(xk, A.x0, A.x1), xs[k - 1]);
-        as[k] = vmax(clamp(ak, lit<T>(0), A.len), as[k - 1]);
+        const T xk = detail::as_sel<T>(A.uniform, A.x0 + au, detail::as_sel<T>(fwd, xf, xs[k]));
+        const T ak = detail::as_sel<T>(A.uniform, au, detail::as_sel<T>(fwd, af, as[k]));
+        xs[k] = detail::as_max(detail::as_clamp(xk, A.x0, A.x1), xs[k - 1]);
+        as[k] = detail::as_max(detail::as_clamp(ak, lit<T>(0), A.len), as[k - 1]);
     }
 }
 
@@ -185,38 +222,70 @@ template <class T>
 struct as_setup {
     rect_view<T> v;
     as_axis<T> ax, ay;
-    T inv_h;
+    T h_safe;  ///< h where valid, 1 elsewhere (no division by zero)
 
-    as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm) : v(light, p) {
-        using VT = value_traits<T>;
-        using W = wide_t<T>;
-        // centre-line offsets in the wide type: (y0 + y1) / 2 in T would cancel to eps * ly,
-        // which is not small against h at grazing incidence
-        auto w = [](const vec3<T>& q) { return vec3<W>{VT::widen(q.x), VT::widen(q.y), VT::widen(q.z)}; };
-        const vec3<W> d = w(p) - w(light.s);
-        const T xc = VT::narrow(VT::widen(light.lx * lit<T>(0.5)) - dot(d, w(light.ux)));
-        const T yc = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
+    RECTSAMPLE_AS_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm) : v(light, p) {
         const T h = v.f.h;
         const T hh = h * h;
-        T dx = sqrt(yc * yc + hh), dy = sqrt(xc * xc + hh);
-        if (prm.near_lines > 0) {
-            const T k = lit<T>(prm.near_lines);
-            const T yn = clamp(lit<T>(0), v.f.y0, v.f.y1), xn = clamp(lit<T>(0), v.f.x0, v.f.x1);
-            dx = vmin(dx, k * sqrt(yn * yn + hh));
-            dy = vmin(dy, k * sqrt(xn * xn + hh));
+        // centre of the light relative to the foot of p (T precision is enough for the
+        // sec. 3.4 test; the memo's centre-line distances are recomputed in the wide type)
+        T xc = (v.f.x0 + v.f.x1) * lit<T>(0.5), yc = (v.f.y0 + v.f.y1) * lit<T>(0.5);
+        // nearest lines: the line of the light parallel to each edge that is closest to the foot
+        const T yn = detail::as_clamp(lit<T>(0), v.f.y0, v.f.y1), xn = detail::as_clamp(lit<T>(0), v.f.x0, v.f.x1);
+        T dx = sqrt(yn * yn + hh), dy = sqrt(xn * xn + hh);
+        if (!(prm.near_lines == 1.0)) {
+            using VT = value_traits<T>;
+            using W = wide_t<T>;
+            // (y0 + y1) / 2 in T would cancel to eps * ly, not small against h at grazing incidence
+            auto w = [](const vec3<T>& q) { return vec3<W>{VT::widen(q.x), VT::widen(q.y), VT::widen(q.z)}; };
+            const vec3<W> d = w(p) - w(light.s);
+            const T xcw = VT::narrow(VT::widen(light.lx * lit<T>(0.5)) - dot(d, w(light.ux)));
+            const T ycw = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
+            const T cx = sqrt(ycw * ycw + hh), cy = sqrt(xcw * xcw + hh);
+            if (prm.near_lines > 0) {
+                const T k = lit<T>(prm.near_lines);
+                dx = detail::as_min(cx, k * dx);
+                dy = detail::as_min(cy, k * dy);
+            } else {
+                dx = cx;
+                dy = cy;
+            }
         }
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2 -> uniform area in both dimensions
         const T eps = lit<T>(prm.taylor_eps);
-        const mask_t<T> taylor =
-            light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + hh);
-        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, dx, taylor, prm);
-        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, dy, taylor, prm);
-        inv_h = lit<T>(1) / select<T>(v.f.valid, h, lit<T>(1));
+        const T area = light.lx * light.ly;
+        const mask_t<T> taylor = area < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + hh);
+        const T inv_area = lit<T>(1) / area;
+        // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1), accurate for every Theta in (0, pi); phi_f = atan(-x0 / D)
+        T tx, ty, fx, fy;
+        angles(dx, v.f.x0, v.f.x1, light.lx, dy, v.f.y0, v.f.y1, light.ly, tx, fx, ty, fy);
+        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, taylor, prm);
+        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, taylor, prm);
+        h_safe = detail::as_sel<T>(v.f.valid, h, lit<T>(1));
+    }
+
+    /// The four setup angles (memo sec. 3.2's Theta and Gamma, and the anchor switches).
+    static RECTSAMPLE_AS_INLINE void angles(const T& dx, const T& x0, const T& x1, const T& lx, const T& dy, const T& y0,
+                                            const T& y1, const T& ly, T& tx, T& fx, T& ty, T& fy) {
+#ifdef RECTSAMPLE_AS_VEC4
+        if constexpr (std::is_same<T, float>::value) {
+            const float yy[4] = {dx * lx, -x0, dy * ly, -y0}, xx[4] = {dx * dx + x0 * x1, dx, dy * dy + y0 * y1, dy};
+            float rr[4];
+            as_atan2_x4(yy, xx, rr);
+            tx = rr[0];
+            fx = rr[1];
+            ty = rr[2];
+            fy = rr[3];
+            return;
+        }
+#endif
+        as_atan2_pair(dx * lx, dx * dx + x0 * x1, -x0, dx, tx, fx);
+        as_atan2_pair(dy * ly, dy * dy + y0 * y1, -y0, dy, ty, fy);
     }
 
     /// Foot-relative coordinates of where wi meets the light's plane (computed from the
     /// direction, not as a + x0, to keep precision near the foot).
-    void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
+    RECTSAMPLE_AS_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
         x = hit.t * dot(wi, v.ux);
         y = hit.t * dot(wi, v.uy);
     }
@@ -232,34 +301,33 @@ public:
     using scalar = T;
     using mask = mask_t<T>;
 
-    as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
+    RECTSAMPLE_AS_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
                            const as_params& prm = as_params::defaults<scalar_t<T>>())
         : s_(light, p, prm) {}
 
     mask valid() const { return s_.v.f.valid; }
 
     /// Memo eq. 1: pdf = f_x(x) f_y(y) d^2 / cos theta' = f_x f_y d^3 / h [1/sr], exact for each regime.
-    light_sample<T> sample(const vec2<T>& u) const {
+    RECTSAMPLE_AS_INLINE light_sample<T> sample(const vec2<T>& u) const {
         T x, a, y, b;
-        detail::as_axis_map(s_.ax, u.x, x, a);
-        detail::as_axis_map(s_.ay, u.y, y, b);
+        detail::as_map2(s_.ax, s_.ay, u, x, a, y, b);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;
-        r.pdf = (detail::as_axis_density(s_.ax, x) * d) * (detail::as_axis_density(s_.ay, y) * d) * (d * s_.inv_h);
+        r.pdf = detail::as_pdf(s_.ax, s_.ay, x, y, d, s_.h_safe);
         r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
         r.valid = s_.v.f.valid;
         return detail::sanitize(r);
     }
 
     /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
-    T pdf(const vec3<T>& wi) const {
+    RECTSAMPLE_AS_INLINE T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = s_.v.hit(wi);
         T x, y;
         s_.hit_xy(h, wi, x, y);
         const T t = h.t;
-        const T pdf = (detail::as_axis_density(s_.ax, x) * t) * (detail::as_axis_density(s_.ay, y) * t) * (t * s_.inv_h);
-        return select<T>(h.inside && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+        const T pdf = detail::as_pdf(s_.ax, s_.ay, x, y, t, s_.h_safe);
+        return detail::as_sel<T>(h.inside && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
@@ -267,11 +335,11 @@ public:
         const detail::plane_hit<T> h = s_.v.hit(wi);
         T x, y;
         s_.hit_xy(h, wi, x, y);
-        const T a = clamp(h.a, lit<T>(0), s_.ax.len), b = clamp(h.b, lit<T>(0), s_.ay.len);
+        const T a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len), b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
         const T top = lit<T>(one_minus_epsilon<T>());
         light_inverse<T> r;
-        r.u = {clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
-               clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
+        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
+               detail::as_clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
         r.valid = h.inside;
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
@@ -343,7 +411,7 @@ public:
         for (int i = 0; i < nx_; ++i) {
             const cell cx{ex[idx(i)], ea[idx(i)],
                           detail::as_width(s_.ax, ex[idx(i)], ex[idx(i + 1)], ea[idx(i)], ea[idx(i + 1)])};
-            const T kx = s_.inv_h / (cx.w * ntx_);
+            const T kx = lit<T>(1) / (s_.h_safe * cx.w * ntx_);
             for (int j = 0; j < ny_; ++j) {
                 const vec2<T> xi = next();
                 const cell cyj{ey[idx(j)], eb[idx(j)], wy[idx(j)]};
@@ -359,8 +427,8 @@ public:
         cell cx, cy;
         locate(h, wi, x, y, a, b, i, j, cx, cy);
         const T t = h.t;
-        const T pdf = (t / (cx.w * ntx_)) * (t / (cy.w * nty_)) * (t * s_.inv_h);
-        return select<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+        const T pdf = t * t * t / (s_.h_safe * (cx.w * ntx_) * (cy.w * nty_));
+        return detail::as_sel<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
@@ -370,10 +438,10 @@ public:
         cell cx, cy;
         locate(h, wi, x, y, a, b, i, j, cx, cy);
         const T top = lit<T>(one_minus_epsilon<T>());
-        const T fx = clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
-        const T fy = clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
+        const T fx = detail::as_clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
+        const T fy = detail::as_clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
         light_inverse<T> r;
-        r.u = {clamp((i + fx) / ntx_, lit<T>(0), top), clamp((j + fy) / nty_, lit<T>(0), top)};
+        r.u = {detail::as_clamp((i + fx) / ntx_, lit<T>(0), top), detail::as_clamp((j + fy) / nty_, lit<T>(0), top)};
         r.valid = h.inside && valid();
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
@@ -389,8 +457,8 @@ private:
     static void split(const T& u, const T& n, T& cell, T& frac) {
         using std::floor;
         const T t = u * n;
-        cell = clamp(floor(t), lit<T>(0), n - lit<T>(1));
-        frac = clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
+        cell = detail::as_clamp(floor(t), lit<T>(0), n - lit<T>(1));
+        frac = detail::as_clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
     }
 
     /// One dimension of a cell: lower edge (foot- and corner-relative) and width.
@@ -409,20 +477,20 @@ private:
     /// Position of (x, a) within the cell, in [0, 1], from the same coordinate as the width.
     static T in_cell(const detail::as_axis<T>& A, const cell& k, const T& x, const T& a) {
         const mask_t<T> by_x = abs(x) < A.len;
-        return select<T>(by_x, x - k.x, a - k.a) / k.w;
+        return detail::as_sel<T>(by_x, x - k.x, a - k.a) / k.w;
     }
 
     light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
         const cell cx = edges(s_.ax, i, ntx_), cy = edges(s_.ay, j, nty_);
-        const T k = s_.inv_h / (cx.w * ntx_ * cy.w * nty_);
+        const T k = lit<T>(1) / (s_.h_safe * (cx.w * ntx_) * (cy.w * nty_));
         const mask ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
         return finish(cx, cy, xi, k, ok);
     }
 
     /// The point at jitter xi in the cell; pdf = d^3 * k with k = 1 / (h Lx Ly N).
     light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
-        const T x = clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1), y = clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
-        const T a = clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len), b = clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
+        const T x = detail::as_clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1), y = detail::as_clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
+        const T a = detail::as_clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len), b = detail::as_clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;
@@ -436,8 +504,8 @@ private:
     void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& a, T& b, T& i, T& j, cell& cx,
                 cell& cy) const {
         s_.hit_xy(h, wi, x, y);
-        a = clamp(h.a, lit<T>(0), s_.ax.len);
-        b = clamp(h.b, lit<T>(0), s_.ay.len);
+        a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len);
+        b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
         T fx, fy;
         split(detail::as_axis_cdf(s_.ax, x, a), ntx_, i, fx);
         split(detail::as_axis_cdf(s_.ay, y, b), nty_, j, fy);
