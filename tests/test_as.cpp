@@ -1,0 +1,440 @@
+// Tests of as.hpp: Angular Stratification, progressive (memo eq. 1) and stratified (Algorithm 1).
+#include <catch2/catch.hpp>
+
+#include <rectsample/analytic.hpp>
+#include <rectsample/as.hpp>
+#include <rectsample/simd.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+using namespace rectsample;
+using LD = long double;
+
+namespace {
+
+struct scene {
+    rect<double> light;
+    vec3<double> p;
+};
+
+vec3<double> rand_dir(std::mt19937_64& g) {
+    std::normal_distribution<double> N(0, 1);
+    for (;;) {
+        const vec3<double> v{N(g), N(g), N(g)};
+        const double l = length(v);
+        if (l > 1e-9) return v / l;
+    }
+}
+
+// The stress bank's categories (docs: shared/notes/stress-bank.md), front side only.
+scene draw(const std::string& cat, std::mt19937_64& g) {
+    std::uniform_real_distribution<double> U(0, 1);
+    auto u = [&](double lo, double hi) { return lo + (hi - lo) * U(g); };
+    for (;;) {
+        const vec3<double> n = rand_dir(g);
+        const vec3<double> t = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
+        const vec3<double> e1 = normalize(cross(t, n)), e2 = cross(n, e1);
+        double a, b;
+        vec3<double> c, p;
+        if (cat == "typical") {
+            a = u(0.2, 2);
+            b = u(0.2, 2);
+            c = {u(-5, 5), u(-5, 5), u(-5, 5)};
+            p = c + rand_dir(g) * u(0.3, 5);
+        } else if (cat == "glancing-outside" || cat == "glancing-over") {
+            a = u(0.5, 2);
+            b = u(0.5, 2);
+            c = {u(-1, 1), u(-1, 1), u(-1, 1)};
+            double al, be;
+            for (;;) {
+                al = u(-1.5 * a, 1.5 * a);
+                be = u(-1.5 * b, 1.5 * b);
+                const bool in = std::abs(al) < a / 2 && std::abs(be) < b / 2;
+                if (in == (cat == "glancing-over")) break;
+            }
+            p = c + e1 * al + e2 * be + n * std::pow(10.0, u(-6, -2));
+        } else if (cat == "tiny") {
+            a = b = 1e-4;
+            c = {u(-1, 1), u(-1, 1), u(-1, 1)};
+            p = c + rand_dir(g) * 10.0;
+        } else {  // huge
+            a = b = 1e4;
+            c = {u(-1, 1), u(-1, 1), u(-1, 1)};
+            p = c + e1 * (u(-0.75, 0.75) * a) + e2 * (u(-0.75, 0.75) * b) + n;
+        }
+        const auto r = make_rect_centered(c, e1, e2, a / 2, b / 2);
+        if (!r) continue;
+        if (!(dot(p - r.value.s, r.value.n) > 0)) continue;  // front side
+        return {r.value, p};
+    }
+}
+
+template <class T>
+struct cast_scene {
+    rect<T> light;
+    vec3<T> p;
+};
+template <class T>
+cast_scene<T> to(const scene& s) {
+    const auto r = make_rect(vec_cast<T>(s.light.s), vec_cast<T>(s.light.edge_x()), vec_cast<T>(s.light.edge_y()));
+    return {r.value, vec_cast<T>(s.p)};
+}
+
+const char* const categories[] = {"typical", "glancing-outside", "glancing-over", "tiny", "huge"};
+
+// Density of the long-double map u -> direction: 1 / |dw/du1 x dw/du2| (central differences,
+// Richardson-extrapolated).
+template <class S>
+LD fd_density(const S& ref, LD ux, LD uy, LD h) {
+    auto w = [&](LD a, LD b) { return ref.sample(vec2<LD>{a, b}).wi; };
+    auto jac = [&](LD s) {
+        const vec3<LD> d1 = (w(ux + s, uy) - w(ux - s, uy)) / (2 * s), d2 = (w(ux, uy + s) - w(ux, uy - s)) / (2 * s);
+        return length(cross(d1, d2));
+    };
+    return 1 / ((4 * jac(h) - jac(2 * h)) / 3);
+}
+
+template <class T>
+double rel(T a, T b) {
+    return std::abs(double(a) / double(b) - 1);
+}
+
+}  // namespace
+
+TEST_CASE("as: float polynomial atan2 and sincos", "[as][math]") {
+    std::mt19937_64 g(1);
+    std::uniform_real_distribution<double> U(-1, 1);
+    double worst_atan = 0, worst_sin = 0, worst_cos = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const float y = float(U(g) * std::pow(10.0, 4 * U(g))), x = float(U(g) * std::pow(10.0, 4 * U(g)));
+        const double ref = std::atan2(double(y), double(x));
+        worst_atan = std::max(worst_atan, std::abs(double(detail::as_atan2(y, x)) - ref) / std::max(std::abs(ref), 1e-30));
+        const float t = float((U(g) + 1) * 0.7853981633974483);
+        float s, c;
+        detail::as_sincos(t, s, c);
+        worst_sin = std::max(worst_sin, std::abs(double(s) - std::sin(double(t))) / std::sin(double(t) + 1e-30));
+        worst_cos = std::max(worst_cos, std::abs(double(c) - std::cos(double(t))));
+    }
+    REQUIRE(worst_atan <= 4e-7);
+    REQUIRE(worst_sin <= 4e-7);
+    REQUIRE(worst_cos <= 2e-7);
+#ifdef RECTSAMPLE_AS_VEC4
+    const float ys[4] = {1.f, -2.f, 3e-8f, 0.f}, xs[4] = {-1.f, 1e-3f, 5.f, 0.f};
+    float rs[4];
+    detail::as_atan2_x4(ys, xs, rs);
+    for (int k = 0; k < 4; ++k) REQUIRE(std::abs(double(rs[k]) - std::atan2(double(ys[k]), double(xs[k]))) <= 4e-7);
+#endif
+}
+
+TEMPLATE_TEST_CASE("as-progressive: pdf equals the long-double density of the map, every category", "[as][pdf]", float,
+                   double) {
+    using T = TestType;
+    std::mt19937_64 g(2);
+    std::uniform_real_distribution<double> U(0.02, 0.98);
+    const double tol = std::is_same<T, float>::value ? 1e-3 : 1e-9;
+    for (const char* cat : categories) {
+        int checked = 0;
+        double worst = 0;
+        for (int c = 0; c < 60; ++c) {
+            const auto s = to<T>(draw(cat, g));
+            const as_progressive_sampler<T> S(s.light, s.p);
+            const as_progressive_sampler<LD> R(rect_cast<LD>(s.light), vec_cast<LD>(s.p), as_params::defaults<T>());
+            REQUIRE(S.valid());
+            for (int k = 0; k < 8; ++k) {
+                const vec2<T> u{T(U(g)), T(U(g))};
+                const light_sample<T> ls = S.sample(u);
+                REQUIRE(ls.valid);
+                REQUIRE(std::isfinite(ls.pdf));
+                REQUIRE(ls.pdf > 0);
+                // the long-double closed form is the density of its map (finite differences) ...
+                const LD dens = fd_density(R, LD(u.x), LD(u.y), 1e-7L);
+                const LD closed = R.sample(vec2<LD>{LD(u.x), LD(u.y)}).pdf;
+                REQUIRE(rel(closed, dens) <= 1e-3);
+                // ... and T's pdf is that density to T's precision
+                worst = std::max(worst, rel(LD(ls.pdf), closed));
+                REQUIRE(rel(LD(ls.pdf), closed) <= tol);
+                ++checked;
+            }
+        }
+        INFO(cat << " worst " << worst);
+        REQUIRE(checked == 480);
+    }
+}
+
+TEMPLATE_TEST_CASE("as-progressive: round trip and pdf by direction", "[as][inverse]", float, double) {
+    using T = TestType;
+    std::mt19937_64 g(3);
+    std::uniform_real_distribution<double> U(0.01, 0.99);
+    const bool is_float = std::is_same<T, float>::value;
+    int checked = 0;
+    for (int c = 0; c < 300; ++c) {
+        const auto s = to<T>(draw("typical", g));
+        const as_progressive_sampler<T> S(s.light, s.p);
+        for (int k = 0; k < 4; ++k) {
+            const vec2<T> u{T(U(g)), T(U(g))};
+            const light_sample<T> ls = S.sample(u);
+            const light_inverse<T> inv = S.invert(ls.wi);
+            REQUIRE(inv.valid);
+            const double err = std::max(std::abs(double(inv.u.x - u.x)), std::abs(double(inv.u.y - u.y)));
+            REQUIRE(err <= (is_float ? 2e-3 : 1e-9));
+            REQUIRE(rel(S.pdf(ls.wi), ls.pdf) <= (is_float ? 1e-3 : 1e-9));
+            ++checked;
+        }
+    }
+    REQUIRE(checked == 1200);
+}
+
+TEST_CASE("as-progressive: unbiased against the analytic integrals", "[as][bias]") {
+    std::mt19937_64 g(4);
+    std::uniform_real_distribution<double> U(0, 1);
+    int checked = 0;
+    for (const char* cat : categories) {
+        for (int c = 0; c < 4; ++c) {
+            const scene s = draw(cat, g);
+            const as_progressive_sampler<double> S(s.light, s.p);
+            const LD exact = cosine_weighted_solid_angle(rect_cast<LD>(s.light), vec_cast<LD>(s.p));
+            const local_frame<double> f = make_local_frame(s.light, s.p);
+            const int n = 20000;
+            double m = 0, q = 0;
+            for (int i = 0; i < n; ++i) {
+                const light_sample<double> ls = S.sample({U(g), U(g)});
+                const double w = ls.valid ? -dot(ls.wi, f.nf) / ls.pdf : 0.0;
+                m += w;
+                q += w * w;
+            }
+            m /= n;
+            const double se = std::sqrt(std::max(q / n - m * m, 0.0) / n);
+            INFO(cat << " estimate " << m << " exact " << double(exact) << " se " << se);
+            REQUIRE(std::abs(m - double(exact)) <= 4 * se + 1e-9 * double(exact));
+            ++checked;
+        }
+    }
+    REQUIRE(checked == 20);
+}
+
+TEST_CASE("as-progressive: near the plane the weights stay bounded (nearest lines)", "[as][robust]") {
+    // p 1e-6 above a unit light, off its centre lines: cos theta' / pdf <= Theta Gamma h^2 / (Dx Dy) <= pi^2
+    const auto r = make_rect(vec3<double>{0, 0, 0}, vec3<double>{1, 0, 0}, vec3<double>{0, 1, 0}).value;
+    const vec3<double> p{0.83, 0.27, 1e-6};
+    const as_progressive_sampler<double> S(r, p);
+    std::mt19937_64 g(5);
+    std::uniform_real_distribution<double> U(0, 1);
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const light_sample<double> ls = S.sample({U(g), U(g)});
+        REQUIRE(ls.valid);
+        worst = std::max(worst, (-ls.wi.z) / ls.pdf);
+    }
+    REQUIRE(worst <= 9.87);
+    // the memo's centre lines put almost no samples near the foot there: weights ~ 1 / h
+    as_params memo = as_params::defaults<double>();
+    memo.near_lines = 0;
+    const as_progressive_sampler<double> M(r, p, memo);
+    const light_sample<double> ls = M.sample({0.5, 0.5});
+    REQUIRE(ls.valid);
+}
+
+TEST_CASE("as: regimes are decided in the setup", "[as][regime]") {
+    const auto r = make_rect(vec3<double>{0, 0, 0}, vec3<double>{1e-4, 0, 0}, vec3<double>{0, 1e-4, 0}).value;
+    const as_progressive_sampler<double> tiny(r, vec3<double>{3, 4, 10}, as_params::defaults<float>());
+    REQUIRE(tiny.uniform_x());
+    REQUIRE(tiny.uniform_y());
+    const auto u = make_rect(vec3<double>{0, 0, 0}, vec3<double>{1, 0, 0}, vec3<double>{0, 1, 0}).value;
+    const as_progressive_sampler<double> near(u, vec3<double>{0.3, 0.6, 0.5});
+    REQUIRE_FALSE(near.uniform_x());
+    REQUIRE_FALSE(near.uniform_y());
+    // a spike the type cannot resolve: D / extent below min_spread
+    const as_progressive_sampler<float> spike(rect_cast<float>(u), vec3<float>{0.5f, 0.5f, 1e-30f});
+    REQUIRE(spike.uniform_x());
+    const light_sample<float> ls = spike.sample({0.25f, 0.75f});
+    REQUIRE(ls.valid);
+    REQUIRE(std::isfinite(ls.pdf));
+}
+
+TEMPLATE_TEST_CASE("as (stratified): pdf equals the long-double mixture density, round trip", "[as][strat]", float,
+                   double) {
+    using T = TestType;
+    std::mt19937_64 g(6);
+    std::uniform_real_distribution<double> U(0.05, 0.95);
+    const double tol = std::is_same<T, float>::value ? 1e-3 : 1e-9;
+    int checked = 0;
+    for (const char* cat : categories) {
+        for (int c = 0; c < 40; ++c) {
+            const auto s = to<T>(draw(cat, g));
+            const int nx = 1 + c % 5, ny = 1 + (c / 5) % 4;
+            const as_sampler<T> S(s.light, s.p, nx, ny);
+            const as_sampler<LD> R(rect_cast<LD>(s.light), vec_cast<LD>(s.p), nx, ny, as_params::defaults<T>());
+            for (int k = 0; k < 6; ++k) {
+                const int i = k % nx, j = (k / 2) % ny;
+                const vec2<T> xi{T(U(g)), T(U(g))};
+                const light_sample<T> a = S.sample(i, j, xi);
+                REQUIRE(a.valid);
+                const vec2<T> u{T((T(i) + xi.x) / T(nx)), T((T(j) + xi.y) / T(ny))};
+                const LD dens = fd_density(R, LD(u.x), LD(u.y), 1e-8L);
+                const LD closed = R.sample(vec2<LD>{LD(u.x), LD(u.y)}).pdf;
+                REQUIRE(rel(closed, dens) <= 1e-3);
+                REQUIRE(rel(LD(a.pdf), closed) <= tol);
+                const light_sample<T> b = S.sample(u);
+                REQUIRE(rel(b.pdf, a.pdf) <= 1e-4);
+                if (std::string(cat) == "typical") {
+                    const light_inverse<T> inv = S.invert(a.wi);
+                    REQUIRE(inv.valid);
+                    REQUIRE(std::abs(double(inv.u.x - u.x)) + std::abs(double(inv.u.y - u.y)) <= 4e-3);
+                    REQUIRE(rel(S.pdf(a.wi), a.pdf) <= 1e-3);
+                }
+                ++checked;
+            }
+        }
+    }
+    REQUIRE(checked == 1200);
+}
+
+TEMPLATE_TEST_CASE("as (stratified): sample_all marches the same cells and the estimator is unbiased", "[as][strat]",
+                   float, double) {
+    using T = TestType;
+    std::mt19937_64 g(7);
+    std::uniform_real_distribution<double> U(0, 1);
+    const bool is_float = std::is_same<T, float>::value;
+    for (const char* cat : {"typical", "glancing-outside", "huge"}) {
+        for (int c = 0; c < 3; ++c) {
+            const scene sd = draw(cat, g);
+            const auto s = to<T>(sd);
+            const int nx = 4 + c, ny = 3 + c;
+            const as_sampler<T> S(s.light, s.p, nx, ny);
+            // march vs direct edges, same jitter
+            std::vector<vec2<T>> xs;
+            for (int k = 0; k < nx * ny; ++k) xs.push_back({T(U(g)), T(U(g))});
+            int k = 0, cnt = 0;
+            S.sample_all([&] { return xs[size_t(k++)]; },
+                         [&](const light_sample<T>& ls, T w) {
+                             const int i = cnt / ny, j = cnt % ny;
+                             const light_sample<T> d = S.sample(i, j, xs[size_t(cnt)]);
+                             REQUIRE(ls.valid);
+                             REQUIRE(rel(ls.pdf, d.pdf) <= (is_float ? 1e-3 : 1e-9));
+                             REQUIRE(length(ls.wi - d.wi) <= (is_float ? 1e-4 : 1e-10));
+                             REQUIRE(rel(w, T(1) / T(nx * ny)) <= 1e-6);
+                             ++cnt;
+                         });
+            REQUIRE(cnt == nx * ny);
+            // the stratified estimator of int cos theta' dw, averaged over repetitions
+            const LD exact = cosine_weighted_solid_angle(rect_cast<LD>(s.light), vec_cast<LD>(s.p));
+            const local_frame<T> f = make_local_frame(s.light, s.p);
+            const int reps = 2000;
+            double m = 0, q = 0;
+            for (int r = 0; r < reps; ++r) {
+                double e = 0;
+                S.sample_all([&] { return vec2<T>{T(std::min(U(g), 0.999999)), T(std::min(U(g), 0.999999))}; },
+                             [&](const light_sample<T>& ls, T w) {
+                                 if (ls.valid) e += double(w) * double(-dot(ls.wi, f.nf)) / double(ls.pdf);
+                             });
+                m += e;
+                q += e * e;
+            }
+            m /= reps;
+            const double se = std::sqrt(std::max(q / reps - m * m, 0.0) / reps);
+            INFO(cat << " estimate " << m << " exact " << double(exact) << " se " << se);
+            REQUIRE(std::abs(m - double(exact)) <= 4 * se + (is_float ? 1e-5 : 1e-9) * double(exact));
+        }
+    }
+}
+
+TEMPLATE_TEST_CASE("as: bad input gives valid = false, pdf 0 and no NaN", "[as][bad]", float, double) {
+    using T = TestType;
+    const auto r = make_rect(vec3<T>{0, 0, 0}, vec3<T>{1, 0, 0}, vec3<T>{0, 1, 0}).value;
+    const T nan = std::numeric_limits<T>::quiet_NaN();
+    const rect<T> zero{};
+    struct bad {
+        rect<T> light;
+        vec3<T> p;
+    };
+    const bad cases[] = {{r, {T(0.5), T(0.5), T(-1)}},  // behind a one-sided light
+                         {r, {T(0.5), T(0.5), T(0)}},   // on its plane
+                         {r, {T(3), T(0.5), T(0)}},     // on its plane, outside
+                         {r, {nan, T(0.5), T(1)}},
+                         {zero, {T(0), T(0), T(1)}}};
+    const vec3<T> down{T(0), T(0), T(-1)};
+    for (const bad& b : cases) {
+        const as_progressive_sampler<T> P(b.light, b.p);
+        const as_sampler<T> S(b.light, b.p, 3, 2);
+        REQUIRE_FALSE(P.valid());
+        REQUIRE_FALSE(S.valid());
+        for (const vec2<T> u : {vec2<T>{T(0), T(0)}, vec2<T>{T(0.3), T(0.9)}, vec2<T>{one_minus_epsilon<T>(), T(0)}}) {
+            for (const light_sample<T>& ls : {P.sample(u), S.sample(u), S.sample(1, 1, u)}) {
+                REQUIRE_FALSE(ls.valid);
+                REQUIRE(ls.pdf == T(0));
+                REQUIRE(std::isfinite(ls.point.x + ls.point.y + ls.point.z + ls.wi.x + ls.wi.y + ls.wi.z));
+            }
+        }
+        REQUIRE(P.pdf(down) == T(0));
+        REQUIRE(S.pdf(down) == T(0));
+        REQUIRE_FALSE(P.invert(down).valid);
+        REQUIRE_FALSE(S.invert(down).valid);
+        int calls = 0;
+        S.sample_all([] { return vec2<T>{T(0.5), T(0.5)}; },
+                     [&](const light_sample<T>& ls, T) {
+                         REQUIRE_FALSE(ls.valid);
+                         REQUIRE(ls.pdf == T(0));
+                         ++calls;
+                     });
+        REQUIRE(calls == 6);
+    }
+    // a direction that misses the light, and cells out of range
+    const as_sampler<T> S(r, {T(0.5), T(0.5), T(1)}, 2, 2);
+    REQUIRE(S.pdf(normalize(vec3<T>{T(5), T(0), T(-1)})) == T(0));
+    REQUIRE_FALSE(S.sample(2, 0, {T(0.5), T(0.5)}).valid);
+    REQUIRE_FALSE(as_sampler<T>(r, {T(0.5), T(0.5), T(1)}, 0, 2).valid());
+}
+
+TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
+    namespace stdx = std::experimental;
+    using V = stdx::native_simd<float>;
+    constexpr std::size_t W = V::size();
+    std::mt19937_64 g(8);
+    std::uniform_real_distribution<double> U(0, 1);
+    int checked = 0;
+    for (int round = 0; round < 50; ++round) {
+        cast_scene<float> sc[W];
+        for (std::size_t l = 0; l < W; ++l) sc[l] = to<float>(draw(categories[(round + l) % 5], g));
+        rect<V> rv;
+        vec3<V> pv;
+        auto put = [](vec3<V>& v, std::size_t l, const vec3<float>& s) {
+            v.x[l] = s.x;
+            v.y[l] = s.y;
+            v.z[l] = s.z;
+        };
+        for (std::size_t l = 0; l < W; ++l) {
+            put(rv.s, l, sc[l].light.s);
+            put(rv.ux, l, sc[l].light.ux);
+            put(rv.uy, l, sc[l].light.uy);
+            put(rv.n, l, sc[l].light.n);
+            rv.lx[l] = sc[l].light.lx;
+            rv.ly[l] = sc[l].light.ly;
+            put(pv, l, sc[l].p);
+        }
+        const as_progressive_sampler<V> SV(rv, pv);
+        vec2<V> u;
+        float us[W][2];
+        for (std::size_t l = 0; l < W; ++l) {
+            us[l][0] = float(U(g));
+            us[l][1] = float(U(g));
+            u.x[l] = us[l][0];
+            u.y[l] = us[l][1];
+        }
+        const light_sample<V> lv = SV.sample(u);
+        const V pdv = SV.pdf(lv.wi);
+        for (std::size_t l = 0; l < W; ++l) {
+            const as_progressive_sampler<float> S(sc[l].light, sc[l].p);
+            const light_sample<float> ls = S.sample({us[l][0], us[l][1]});
+            REQUIRE(bool(lv.valid[l]) == ls.valid);
+            REQUIRE(rel(float(lv.pdf[l]), ls.pdf) <= 1e-5);
+            REQUIRE(std::abs(lv.wi.x[l] - ls.wi.x) + std::abs(lv.wi.y[l] - ls.wi.y) + std::abs(lv.wi.z[l] - ls.wi.z) <= 1e-5f);
+            const float ps = S.pdf(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]});
+            REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-5 * std::abs(double(ps)));
+            ++checked;
+        }
+    }
+    REQUIRE(checked == int(50 * W));
+}
