@@ -18,6 +18,7 @@
 #pragma once
 
 #include "area.hpp"
+#include "detail/as_hit.hpp"
 #include "detail/as_math.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
@@ -106,14 +107,14 @@ public:
 
     /// The exact density of AA's samples at wi (uniform area, per sr), for MIS.
     T pdf(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = v_.hit(wi);
+        const detail::plane_hit<T> h = detail::as_hit(v_, wi);
         const T pdf = h.t * h.t * inv_area_ / h.cos_light;
         return detail::as_sel<T>(h.inside && valid() && isfinite(pdf), pdf, lit<T>(0));
     }
 
     /// Inverse of the u-form.
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = v_.hit(wi);
+        const detail::plane_hit<T> h = detail::as_hit(v_, wi);
         light_inverse<T> r;
         const T top = lit<T>(one_minus_epsilon<T>());
         r.u = {detail::as_clamp(h.a / v_.lx, lit<T>(0), top), detail::as_clamp(h.b / v_.ly, lit<T>(0), top)};

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "area.hpp"
+#include "detail/as_hit.hpp"
 #include "detail/as_math.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
@@ -286,8 +287,8 @@ struct as_setup {
     /// Foot-relative coordinates of where wi meets the light's plane (computed from the
     /// direction, not as a + x0, to keep precision near the foot).
     RECTSAMPLE_AS_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
-        x = hit.t * dot(wi, v.ux);
-        y = hit.t * dot(wi, v.uy);
+        x = as_clamp(hit.t * dot(wi, v.ux), ax.x0, ax.x1);
+        y = as_clamp(hit.t * dot(wi, v.uy), ay.x0, ay.x1);
     }
 };
 
@@ -322,7 +323,7 @@ public:
 
     /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
     RECTSAMPLE_AS_INLINE T pdf(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = s_.v.hit(wi);
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         T x, y;
         s_.hit_xy(h, wi, x, y);
         const T t = h.t;
@@ -332,7 +333,7 @@ public:
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = s_.v.hit(wi);
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         T x, y;
         s_.hit_xy(h, wi, x, y);
         const T a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len), b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
@@ -422,7 +423,7 @@ public:
 
     /// Density of wi w.r.t. solid angle: the mixture density of the cell wi hits (for MIS).
     T pdf(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = s_.v.hit(wi);
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         T x, y, a, b, i, j;
         cell cx, cy;
         locate(h, wi, x, y, a, b, i, j, cx, cy);
@@ -433,7 +434,7 @@ public:
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = s_.v.hit(wi);
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         T x, y, a, b, i, j;
         cell cx, cy;
         locate(h, wi, x, y, a, b, i, j, cx, cy);

@@ -1,0 +1,31 @@
+// rectsample/detail/as_hit.hpp - the hit test AS and AA use for pdf(direction) and invert.
+//
+// rect_view::hit accepts only hits exactly inside [0, lx] x [0, ly]; a sample drawn exactly on
+// an edge (u = 0 or the largest float below 1) comes back from its own direction a few ulps
+// outside about half the time, and its pdf by direction would be 0. Here the test has a
+// tolerance of a few ulps of the coordinates and of the grazing-angle error of a float
+// direction, and the hit is clamped onto the light.
+#pragma once
+
+#include "../area.hpp"
+#include "as_math.hpp"
+
+namespace rectsample {
+namespace detail {
+
+template <class T>
+RECTSAMPLE_AS_INLINE plane_hit<T> as_hit(const rect_view<T>& v, const vec3<T>& wi) {
+    plane_hit<T> h = v.hit(wi);
+    const T e = lit<T>(16 * static_cast<long double>(std::numeric_limits<scalar_t<T>>::epsilon()));
+    // a float direction fixes the hit to about eps * t / cos theta' = eps * t^2 / h
+    const mask_t<T> front = h.cos_light > lit<T>(0) && v.f.valid && isfinite(h.t);
+    const T grazing = as_sel<T>(front, h.t / h.cos_light, lit<T>(0));
+    const T tx = e * (abs(v.f.x0) + abs(v.f.x1) + grazing), ty = e * (abs(v.f.y0) + abs(v.f.y1) + grazing);
+    h.inside = front && h.a >= -tx && h.a <= v.lx + tx && h.b >= -ty && h.b <= v.ly + ty;
+    h.a = as_clamp(h.a, lit<T>(0), v.lx);
+    h.b = as_clamp(h.b, lit<T>(0), v.ly);
+    return h;
+}
+
+}  // namespace detail
+}  // namespace rectsample
