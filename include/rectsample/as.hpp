@@ -56,6 +56,7 @@ struct as_axis {
     T phi_f;              ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
     T inv_len;
     mask_t<T> uniform;    ///< fallback: uniform in this dimension (density 1 / len)
+    T alpha, beta, gamma; ///< the regime's density as alpha / (beta + gamma x^2): no select in pdf()
 };
 
 /// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
@@ -74,11 +75,17 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
     A.phi_f = phi_f;
     const T ax0 = abs(x0), ax1 = abs(x1);
     const T far = detail::as_max(ax0, ax1);
-    const T near = detail::as_sel<T>(x0 < lit<T>(0) && x1 > lit<T>(0), lit<T>(0), detail::as_min(ax0, ax1));
+    const T near = detail::as_sel<T>(as_and<mask_t<T>>(x0 < lit<T>(0), x1 > lit<T>(0)), lit<T>(0), detail::as_min(ax0, ax1));
     // equiangular density ratio max/min = (D^2 + far^2) / (D^2 + near^2)
     const mask_t<T> flat = far * far - near * near <= lit<T>(prm.uniform_tol) * (D * D + near * near);
     const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
-    A.uniform = force_uniform || flat || spike || !(A.theta > lit<T>(0)) || !isfinite(A.theta);
+    // theta is finite and > 0 here unless D or the interval is degenerate
+    const mask_t<T> bad_theta = !as_and<mask_t<T>>(A.theta > lit<T>(0), A.theta < lit<T>(4));
+    A.uniform = as_or<mask_t<T>>(as_or<mask_t<T>>(force_uniform, flat), as_or<mask_t<T>>(spike, bad_theta));
+    // equiangular D / (D^2 Theta + Theta x^2); uniform 1 / (len + 0 x^2)
+    A.alpha = as_sel<T>(A.uniform, lit<T>(1), D);
+    A.beta = as_sel<T>(A.uniform, len, D * D * A.theta);
+    A.gamma = as_sel<T>(A.uniform, lit<T>(0), A.theta);
     return A;
 }
 
@@ -157,8 +164,8 @@ RECTSAMPLE_AS_INLINE T as_width(const as_axis<T>& A, const T& xlo, const T& xhi,
 /// equiangular D / ((D^2 + x^2) Theta), uniform 1 / len.
 template <class T>
 RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, T& den) {
-    num = detail::as_sel<T>(A.uniform, lit<T>(1), A.D);
-    den = detail::as_sel<T>(A.uniform, A.len, (A.D * A.D + x * x) * A.theta);
+    num = A.alpha;
+    den = A.beta + A.gamma * (x * x);
 }
 
 /// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division.
@@ -328,7 +335,9 @@ public:
         s_.hit_xy(h, wi, x, y);
         const T t = h.t;
         const T pdf = detail::as_pdf(s_.ax, s_.ay, x, y, t, s_.h_safe);
-        return detail::as_sel<T>(h.inside && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+        // pdf > 0 && pdf < inf (false for NaN)
+        const mask ok = detail::as_and<mask>(h.inside, detail::as_and<mask>(pdf > lit<T>(0), pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity())));
+        return detail::as_sel<T>(ok, pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.

@@ -32,11 +32,29 @@ template <class T>
 RECTSAMPLE_AS_INLINE T as_sel(const mask_t<T>& m, const T& a, const T& b) {
     return select<T>(m, a, b);
 }
-template <class T> RECTSAMPLE_AS_INLINE T as_min(const T& a, const T& b) { return as_sel<T>(b < a, b, a); }
-template <class T> RECTSAMPLE_AS_INLINE T as_max(const T& a, const T& b) { return as_sel<T>(a < b, b, a); }
+/// Mask and / or without short-circuit jumps (for bool masks `&&` and `||` compile to
+/// branches, which mispredict on AS's data-dependent regime tests).
+template <class M> RECTSAMPLE_AS_INLINE M as_and(const M& a, const M& b) {
+    if constexpr (std::is_same<M, bool>::value) return static_cast<bool>(static_cast<unsigned>(a) & static_cast<unsigned>(b));
+    else return a && b;
+}
+template <class M> RECTSAMPLE_AS_INLINE M as_or(const M& a, const M& b) {
+    if constexpr (std::is_same<M, bool>::value) return static_cast<bool>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
+    else return a || b;
+}
+// min / max / clamp written as the patterns compilers turn into minss / maxss for scalars
+// (through a generic select they become jumps); packets use select.
+template <class T> RECTSAMPLE_AS_INLINE T as_min(const T& a, const T& b) {
+    if constexpr (std::is_floating_point<T>::value) return b < a ? b : a;
+    else return select<T>(b < a, b, a);
+}
+template <class T> RECTSAMPLE_AS_INLINE T as_max(const T& a, const T& b) {
+    if constexpr (std::is_floating_point<T>::value) return a < b ? b : a;
+    else return select<T>(a < b, b, a);
+}
 /// Clamp to [lo, hi]; NaN becomes lo.
 template <class T> RECTSAMPLE_AS_INLINE T as_clamp(const T& x, const T& lo, const T& hi) {
-    return as_sel<T>(x < hi, as_sel<T>(lo < x, x, lo), hi);
+    return as_min(as_max(lo, x), hi);
 }
 
 /// atan(a) for a in [0, 1]: a * P(a^2), degree 7 in a^2 (minimax relative, 1.0e-7),
