@@ -73,9 +73,9 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
     // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1): accurate for every Theta in (0, pi)
     A.theta = theta;
     A.phi_f = phi_f;
-    const T ax0 = abs(x0), ax1 = abs(x1);
-    const T far = detail::as_max(ax0, ax1);
-    const T near = detail::as_sel<T>(as_and<mask_t<T>>(x0 < lit<T>(0), x1 > lit<T>(0)), lit<T>(0), detail::as_min(ax0, ax1));
+    // distances from the foot to the farthest and nearest points of [x0, x1] (x0 < x1)
+    const T far = as_max(-x0, x1);
+    const T near = as_max(as_max(x0, -x1), lit<T>(0));
     // equiangular density ratio max/min = (D^2 + far^2) / (D^2 + near^2)
     const mask_t<T> flat = far * far - near * near <= lit<T>(prm.uniform_tol) * (D * D + near * near);
     const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
@@ -239,7 +239,9 @@ struct as_setup {
         // sec. 3.4 test; the memo's centre-line distances are recomputed in the wide type)
         T xc = (v.f.x0 + v.f.x1) * lit<T>(0.5), yc = (v.f.y0 + v.f.y1) * lit<T>(0.5);
         // nearest lines: the line of the light parallel to each edge that is closest to the foot
-        const T yn = detail::as_clamp(lit<T>(0), v.f.y0, v.f.y1), xn = detail::as_clamp(lit<T>(0), v.f.x0, v.f.x1);
+        // |clamp(0, y0, y1)|, branch-free (y0 < y1)
+        const T yn = detail::as_max(detail::as_max(v.f.y0, -v.f.y1), lit<T>(0));
+        const T xn = detail::as_max(detail::as_max(v.f.x0, -v.f.x1), lit<T>(0));
         T dx = sqrt(yn * yn + hh), dy = sqrt(xn * xn + hh);
         if (!(prm.near_lines == 1.0)) {
             using VT = value_traits<T>;
