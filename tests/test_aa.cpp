@@ -1,12 +1,10 @@
 // Tests of aa.hpp: Angular Approximation (memo sec. 3.1, eq. 2, sec. 3.4).
-#include <catch2/catch.hpp>
-
-#include <rectsample/aa.hpp>
-#include <rectsample/analytic.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <rectsample/aa.hpp>
+#include <rectsample/analytic.hpp>
 
 using namespace rectsample;
 using LD = long double;
@@ -83,7 +81,8 @@ TEST_CASE("aa: bias decreases with n toward 0; aa-memo tends to (pi/4) Omega / i
             memo_err[k] = std::max(memo_err[k], std::abs(aa_estimate(M, nf, reps, g) / exact / memo_limit - 1));
         }
     }
-    for (int k = 0; k < 5; ++k) INFO("n = " << ns[k] << ": aa mean |bias| " << mean_abs[k] << ", aa-memo vs its limit " << memo_err[k]);
+    for (int k = 0; k < 5; ++k)
+        INFO("n = " << ns[k] << ": aa mean |bias| " << mean_abs[k] << ", aa-memo vs its limit " << memo_err[k]);
     // aa: decreasing (O(1/n^2) once the cells are small), and small at n = 256
     for (int k = 1; k < 5; ++k) REQUIRE(mean_abs[k] <= 0.7 * mean_abs[k - 1]);
     REQUIRE(mean_abs[4] <= 1e-3);
@@ -143,7 +142,8 @@ TEST_CASE("aa: eq. 2 evaluated without cancellation", "[aa][precision]") {
         prm.taylor_eps = 0;  // keep the disk even where the light is small
         const aa_sampler<float> A(r, {0, 0, d}, 1, prm);
         const double R2 = 1.0 / 3.14159265358979323846, dd = double(d);
-        const double ref = 2 * 3.14159265358979323846 * R2 / (dd * dd) / (std::sqrt(1 + R2 / (dd * dd)) * (1 + std::sqrt(1 + R2 / (dd * dd))));
+        const double ref = 2 * 3.14159265358979323846 * R2 / (dd * dd) /
+                           (std::sqrt(1 + R2 / (dd * dd)) * (1 + std::sqrt(1 + R2 / (dd * dd))));
         const float w = A.sample(0, 0, {0.5f, 0.5f}).weight;  // on-axis: obliquity 1
         REQUIRE(std::abs(double(w) / ref - 1) <= 1e-5);
     }
@@ -159,8 +159,11 @@ TEMPLATE_TEST_CASE("aa: bad input gives valid = false, weight 0, pdf 0, no NaN",
         vec3<T> p;
         int n;
     };
-    const bad cases[] = {{r, {T(0.5), T(0.5), T(-1)}, 4}, {r, {T(0.5), T(0.5), T(0)}, 4}, {r, {nan, T(0), T(1)}, 4},
-                         {zero, {T(0), T(0), T(1)}, 4}, {r, {T(0.5), T(0.5), T(1)}, 0}};
+    const bad cases[] = {{r, {T(0.5), T(0.5), T(-1)}, 4},
+                         {r, {T(0.5), T(0.5), T(0)}, 4},
+                         {r, {nan, T(0), T(1)}, 4},
+                         {zero, {T(0), T(0), T(1)}, 4},
+                         {r, {T(0.5), T(0.5), T(1)}, 0}};
     for (const bad& b : cases) {
         for (const bool memo : {false, true}) {
             aa_params prm = aa_params::defaults<T>();

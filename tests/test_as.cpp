@@ -1,13 +1,11 @@
 // Tests of as.hpp: Angular Stratification, progressive (memo eq. 1) and stratified (Algorithm 1).
+#include <algorithm>
 #include <catch2/catch.hpp>
-
+#include <cmath>
+#include <random>
 #include <rectsample/analytic.hpp>
 #include <rectsample/as.hpp>
 #include <rectsample/simd.hpp>
-
-#include <algorithm>
-#include <cmath>
-#include <random>
 #include <string>
 
 using namespace rectsample;
@@ -111,7 +109,8 @@ TEST_CASE("as: float polynomial atan2 and sincos", "[as][math]") {
     for (int i = 0; i < 20000; ++i) {
         const float y = float(U(g) * std::pow(10.0, 4 * U(g))), x = float(U(g) * std::pow(10.0, 4 * U(g)));
         const double ref = std::atan2(double(y), double(x));
-        worst_atan = std::max(worst_atan, std::abs(double(detail::as_atan2(y, x)) - ref) / std::max(std::abs(ref), 1e-30));
+        worst_atan =
+            std::max(worst_atan, std::abs(double(detail::as_atan2(y, x)) - ref) / std::max(std::abs(ref), 1e-30));
         const float t = float((U(g) + 1) * 0.7853981633974483);
         float s, c;
         detail::as_sincos(t, s, c);
@@ -326,10 +325,13 @@ TEMPLATE_TEST_CASE("as (stratified): sample_all marches the same cells and the e
             double m = 0, q = 0;
             for (int r = 0; r < reps; ++r) {
                 double e = 0;
-                S.sample_all([&] { return vec2<T>{T(std::min(U(g), 0.999999)), T(std::min(U(g), 0.999999))}; },
-                             [&](const light_sample<T>& ls, T w) {
-                                 if (ls.valid) e += double(w) * double(-dot(ls.wi, f.nf)) / double(ls.pdf);
-                             });
+                S.sample_all(
+                    [&] {
+                        return vec2<T>{T(std::min(U(g), 0.999999)), T(std::min(U(g), 0.999999))};
+                    },
+                    [&](const light_sample<T>& ls, T w) {
+                        if (ls.valid) e += double(w) * double(-dot(ls.wi, f.nf)) / double(ls.pdf);
+                    });
                 m += e;
                 q += e * e;
             }
@@ -373,12 +375,15 @@ TEMPLATE_TEST_CASE("as: bad input gives valid = false, pdf 0 and no NaN", "[as][
         REQUIRE_FALSE(P.invert(down).valid);
         REQUIRE_FALSE(S.invert(down).valid);
         int calls = 0;
-        S.sample_all([] { return vec2<T>{T(0.5), T(0.5)}; },
-                     [&](const light_sample<T>& ls, T) {
-                         REQUIRE_FALSE(ls.valid);
-                         REQUIRE(ls.pdf == T(0));
-                         ++calls;
-                     });
+        S.sample_all(
+            [] {
+                return vec2<T>{T(0.5), T(0.5)};
+            },
+            [&](const light_sample<T>& ls, T) {
+                REQUIRE_FALSE(ls.valid);
+                REQUIRE(ls.pdf == T(0));
+                ++calls;
+            });
         REQUIRE(calls == 6);
     }
     // a direction that misses the light, and cells out of range
@@ -430,11 +435,13 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
             const light_sample<float> ls = S.sample({us[l][0], us[l][1]});
             REQUIRE(bool(lv.valid[l]) == ls.valid);
             REQUIRE(rel(float(lv.pdf[l]), ls.pdf) <= 1e-5);
-            REQUIRE(std::abs(lv.wi.x[l] - ls.wi.x) + std::abs(lv.wi.y[l] - ls.wi.y) + std::abs(lv.wi.z[l] - ls.wi.z) <= 1e-5f);
+            REQUIRE(std::abs(lv.wi.x[l] - ls.wi.x) + std::abs(lv.wi.y[l] - ls.wi.y) + std::abs(lv.wi.z[l] - ls.wi.z) <=
+                    1e-5f);
             // pdf by direction: a float direction fixes the hit only to eps / cos theta', so compare
             // where that is well conditioned
             const float ps = S.pdf(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]});
-            if (std::abs(dot(ls.wi, sc[l].light.n)) > 1e-2f) REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-4 * std::abs(double(ps)));
+            if (std::abs(dot(ls.wi, sc[l].light.n)) > 1e-2f)
+                REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-4 * std::abs(double(ps)));
             ++checked;
         }
     }

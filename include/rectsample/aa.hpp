@@ -71,8 +71,8 @@ public:
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2
         const T xc = v_.f.x0 + light.lx * lit<T>(0.5), yc = v_.f.y0 + light.ly * lit<T>(0.5);
         const T eps = lit<T>(prm.taylor_eps);
-        taylor_ = light.lx * light.ly <
-                  lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v_.f.h * v_.f.h);
+        taylor_ =
+            light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v_.f.h * v_.f.h);
         inv_h_ = lit<T>(1) / detail::as_sel<T>(v_.f.valid, v_.f.h, lit<T>(1));
     }
 
@@ -101,9 +101,7 @@ public:
 
     /// Exact-pdf form for the generic harness: u -> uniform point (the density of AA's jittered
     /// samples is uniform in area whatever n is); pdf d^2 / (cos theta' A).
-    light_sample<T> sample(const vec2<T>& u) const {
-        return point(u.x * v_.lx, u.y * v_.ly, valid());
-    }
+    light_sample<T> sample(const vec2<T>& u) const { return point(u.x * v_.lx, u.y * v_.ly, valid()); }
 
     /// The exact density of AA's samples at wi (uniform area, per sr), for MIS.
     T pdf(const vec3<T>& wi) const {

@@ -1,10 +1,11 @@
 // rectsample/as.hpp - Angular Stratification (Pekelis & Hery, Pixar memo 14-01, sec. 3.2).
 //
 // Frame: the light is [x0, x1] x [y0, y1] at height h below p (foot-relative coordinates,
-// rect.hpp). The horizontal angle Theta is the angle the horizontal centre line y = yc
-// subtends at p; that line is at distance Dx = sqrt(yc^2 + h^2) from p, so a point x on it
-// is seen at phi(x) = atan(x / Dx) and Theta = phi(x1) - phi(x0). Likewise Gamma with the
-// vertical centre line x = xc and Dy = sqrt(xc^2 + h^2). Equiangular in x means
+// rect.hpp). The horizontal angle Theta is the angle a line of the light parallel to its x
+// edge, y = yl, subtends at p (the memo: the centre line; default here: the such line nearest
+// to the foot of p, see as_params::near_lines); that line is at distance Dx = sqrt(yl^2 + h^2)
+// from p, so a point x on it is seen at phi(x) = atan(x / Dx) and Theta = phi(x1) - phi(x0).
+// Likewise Gamma along x = xl, Dy = sqrt(xl^2 + h^2). Equiangular in x means
 //     x(u) = Dx tan(phi(x0) + u Theta),   density  f_x(x) = Dx / ((Dx^2 + x^2) Theta),
 // (memo eq. 1's pdf_W: sin^2(a + theta) / (Theta |W1| sin a) is the same function of x).
 // The progressive sampler draws x and y independently (eq. 1); the stratified sampler cuts
@@ -35,13 +36,15 @@ struct as_params {
     double min_spread;
     /// Which line each angle is measured along. 0: the light's centre lines (the memo's
     /// W1/W2/H1/H2). k > 0: the centre line, but no farther from p than k times the nearest
-    /// line of the light parallel to it (bounds the estimator's weights near the foot of p).
+    /// line of the light parallel to it; 1 (default): the nearest line, which bounds the
+    /// weights cos theta' / pdf by pi^2 (docs/methods/as.md sec. 6).
     double near_lines;
 
     template <class S>
     static constexpr as_params defaults() {
-        if (std::is_same<S, float>::value) return {1.0 / 1024.0, 1.0 / 1048576.0, 9.094947017729282e-13, 1.0};  // 2^-10, 2^-20, 2^-40
-        return {1e-6, 1e-12, 7.888609052210118e-31, 1.0};  // 2^-100
+        if (std::is_same<S, float>::value)
+            return {1.0 / 1024.0, 1.0 / 1048576.0, 9.094947017729282e-13, 1.0};  // 2^-10, 2^-20, 2^-40
+        return {1e-6, 1e-12, 7.888609052210118e-31, 1.0};                        // 2^-100
     }
 };
 
@@ -50,20 +53,21 @@ namespace detail {
 /// One dimension of AS: the 1-D equiangular distribution on [x0, x1] (or its uniform fallback).
 template <class T>
 struct as_axis {
-    T x0, x1, len;        ///< interval relative to the foot of p; len = the light's side (exact)
-    T D;                  ///< distance from p to the line the angle is measured along
-    T theta;              ///< angle that line subtends at p (memo's Theta / Gamma)
-    T phi_f;              ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
+    T x0, x1, len;  ///< interval relative to the foot of p; len = the light's side (exact)
+    T D;            ///< distance from p to the line the angle is measured along
+    T theta;        ///< angle that line subtends at p (memo's Theta / Gamma)
+    T phi_f;        ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
     T inv_len;
-    mask_t<T> uniform;    ///< fallback: uniform in this dimension (density 1 / len)
-    T alpha, beta, gamma; ///< the regime's density as alpha / (beta + gamma x^2): no select in pdf()
+    mask_t<T> uniform;     ///< fallback: uniform in this dimension (density 1 / len)
+    T alpha, beta, gamma;  ///< the regime's density as alpha / (beta + gamma x^2): no select in pdf()
 };
 
 /// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
 /// law-of-cosines acos, which loses all digits for small angles).
 template <class T>
-RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D, const T& theta,
-                        const T& phi_f, const mask_t<T>& force_uniform, const as_params& prm) {
+RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D,
+                                             const T& theta, const T& phi_f, const mask_t<T>& force_uniform,
+                                             const as_params& prm) {
     as_axis<T> A;
     A.x0 = x0;
     A.x1 = x1;
@@ -89,16 +93,7 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
     return A;
 }
 
-/// u in [0, 1] -> foot-relative x and corner-relative a = x - x0 (memo eq. 1, inverse cdf).
-/// x = D tan(phi0 + u Theta) written as a tangent addition anchored at the nearer pole side:
-///   u Theta <= phi_f :  x = D (x0 c + D s) / q,  a = (D^2 + x0^2) s / q,        q = D c - x0 s,
-///                       (s, c) = sincos(u Theta)
-///   otherwise        :  x = D (x1 c - D s) / q,  a = len - (D^2 + x1^2) s / q,  q = D c + x1 s,
-///                       (s, c) = sincos((1 - u) Theta)
-/// (the memo's law-of-sines step, Algorithm 1 line 24, from either end). Both q are sums of
-/// non-negative terms where used, so x keeps full relative precision near the ends and
-/// absolute precision D*eps near the foot, and a never comes from x - x0 (which would lose
-/// everything for a small light far from the foot).
+/// The two halves of as_axis_map (so that two dimensions can share one division).
 template <class T>
 struct as_map_step {
     T num_x, num_a, q;
@@ -123,7 +118,8 @@ RECTSAMPLE_AS_INLINE as_map_step<T> as_axis_map_begin(const as_axis<T>& A, const
 }
 
 template <class T>
-RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const as_map_step<T>& m, const T& inv_q, T& x, T& a) {
+RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const as_map_step<T>& m, const T& inv_q,
+                                          T& x, T& a) {
     const T xe = m.num_x * inv_q;
     const T de = m.num_a * inv_q;
     const T ae = detail::as_sel<T>(m.left, de, A.len - de);
@@ -136,6 +132,16 @@ RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const
     a = detail::as_clamp(ar, lit<T>(0), A.len);
 }
 
+/// u in [0, 1] -> foot-relative x and corner-relative a = x - x0 (memo eq. 1, inverse cdf).
+/// x = D tan(phi0 + u Theta) written as a tangent addition anchored at the nearer pole side:
+///   u Theta <= phi_f :  x = D (x0 c + D s) / q,  a = (D^2 + x0^2) s / q,        q = D c - x0 s,
+///                       (s, c) = sincos(u Theta)
+///   otherwise        :  x = D (x1 c - D s) / q,  a = len - (D^2 + x1^2) s / q,  q = D c + x1 s,
+///                       (s, c) = sincos((1 - u) Theta)
+/// (the memo's law-of-sines step, Algorithm 1 line 24, from either end). Both q are sums of
+/// non-negative terms where used, so x keeps full relative precision near the ends and
+/// absolute precision D*eps near the foot, and a never comes from x - x0 (which would lose
+/// everything for a small light far from the foot).
 template <class T>
 RECTSAMPLE_AS_INLINE void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
     const as_map_step<T> m = as_axis_map_begin(A, u);
@@ -170,7 +176,8 @@ RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& nu
 
 /// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division.
 template <class T>
-RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t, const T& h) {
+RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
+                              const T& h) {
     T nx, dx, ny, dy;
     as_axis_density(X, x, nx, dx);
     as_axis_density(Y, y, ny, dy);
@@ -275,8 +282,8 @@ struct as_setup {
     }
 
     /// The four setup angles (memo sec. 3.2's Theta and Gamma, and the anchor switches).
-    static RECTSAMPLE_AS_INLINE void angles(const T& dx, const T& x0, const T& x1, const T& lx, const T& dy, const T& y0,
-                                            const T& y1, const T& ly, T& tx, T& fx, T& ty, T& fy) {
+    static RECTSAMPLE_AS_INLINE void angles(const T& dx, const T& x0, const T& x1, const T& lx, const T& dy,
+                                            const T& y0, const T& y1, const T& ly, T& tx, T& fx, T& ty, T& fy) {
 #ifdef RECTSAMPLE_AS_VEC4
         if constexpr (std::is_same<T, float>::value) {
             const float yy[4] = {dx * lx, -x0, dy * ly, -y0}, xx[4] = {dx * dx + x0 * x1, dx, dy * dy + y0 * y1, dy};
@@ -312,7 +319,7 @@ public:
     using mask = mask_t<T>;
 
     RECTSAMPLE_AS_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
-                           const as_params& prm = as_params::defaults<scalar_t<T>>())
+                                                const as_params& prm = as_params::defaults<scalar_t<T>>())
         : s_(light, p, prm) {}
 
     mask valid() const { return s_.v.f.valid; }
@@ -338,7 +345,9 @@ public:
         const T t = h.t;
         const T pdf = detail::as_pdf(s_.ax, s_.ay, x, y, t, s_.h_safe);
         // pdf > 0 && pdf < inf (false for NaN)
-        const mask ok = detail::as_and<mask>(h.inside, detail::as_and<mask>(pdf > lit<T>(0), pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity())));
+        const mask ok = detail::as_and<mask>(
+            h.inside,
+            detail::as_and<mask>(pdf > lit<T>(0), pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity())));
         return detail::as_sel<T>(ok, pdf, lit<T>(0));
     }
 
@@ -378,8 +387,11 @@ public:
 
     as_sampler(const rect<T>& light, const vec3<T>& p, int nx, int ny,
                const as_params& prm = as_params::defaults<scalar_t<T>>())
-        : s_(light, p, prm), nx_(nx > 0 ? nx : 1), ny_(ny > 0 ? ny : 1),
-          ntx_(lit<T>(static_cast<long double>(nx_))), nty_(lit<T>(static_cast<long double>(ny_))),
+        : s_(light, p, prm),
+          nx_(nx > 0 ? nx : 1),
+          ny_(ny > 0 ? ny : 1),
+          ntx_(lit<T>(static_cast<long double>(nx_))),
+          nty_(lit<T>(static_cast<long double>(ny_))),
           weight_(lit<T>(1) / lit<T>(static_cast<long double>(nx_) * static_cast<long double>(ny_))),
           ok_(nx > 0 && ny > 0) {}
 
@@ -501,8 +513,10 @@ private:
 
     /// The point at jitter xi in the cell; pdf = d^3 * k with k = 1 / (h Lx Ly N).
     light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
-        const T x = detail::as_clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1), y = detail::as_clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
-        const T a = detail::as_clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len), b = detail::as_clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
+        const T x = detail::as_clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1),
+                y = detail::as_clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
+        const T a = detail::as_clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len),
+                b = detail::as_clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;

@@ -19,10 +19,12 @@ RECTSAMPLE_AS_INLINE plane_hit<T> as_hit(const rect_view<T>& v, const vec3<T>& w
     const T e = lit<T>(16 * static_cast<long double>(std::numeric_limits<scalar_t<T>>::epsilon()));
     // a float direction fixes the hit to about eps * t / cos theta' = eps * t^2 / h
     using M = mask_t<T>;
-    const M front = as_and<M>(as_and<M>(h.cos_light > lit<T>(0), v.f.valid), h.t < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
+    const M front = as_and<M>(as_and<M>(h.cos_light > lit<T>(0), v.f.valid),
+                              h.t < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
     const T grazing = as_sel<T>(front, h.t / h.cos_light, lit<T>(0));
     const T tx = e * (abs(v.f.x0) + abs(v.f.x1) + grazing), ty = e * (abs(v.f.y0) + abs(v.f.y1) + grazing);
-    h.inside = as_and<M>(as_and<M>(front, as_and<M>(h.a >= -tx, h.a <= v.lx + tx)), as_and<M>(h.b >= -ty, h.b <= v.ly + ty));
+    h.inside =
+        as_and<M>(as_and<M>(front, as_and<M>(h.a >= -tx, h.a <= v.lx + tx)), as_and<M>(h.b >= -ty, h.b <= v.ly + ty));
     h.a = as_clamp(h.a, lit<T>(0), v.lx);
     h.b = as_clamp(h.b, lit<T>(0), v.ly);
     return h;

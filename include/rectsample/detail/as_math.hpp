@@ -9,16 +9,13 @@
 
 #include "../value.hpp"
 
-#include <cstdint>
 #include <cstring>
 #include <type_traits>
 
 #if defined(__GNUC__) || defined(__clang__)
 #define RECTSAMPLE_AS_INLINE inline __attribute__((always_inline))
-#define RECTSAMPLE_AS_FLATTEN __attribute__((flatten))
 #else
 #define RECTSAMPLE_AS_INLINE inline
-#define RECTSAMPLE_AS_FLATTEN
 #endif
 
 namespace rectsample {
@@ -34,26 +31,39 @@ RECTSAMPLE_AS_INLINE T as_sel(const mask_t<T>& m, const T& a, const T& b) {
 }
 /// Mask and / or without short-circuit jumps (for bool masks `&&` and `||` compile to
 /// branches, which mispredict on AS's data-dependent regime tests).
-template <class M> RECTSAMPLE_AS_INLINE M as_and(const M& a, const M& b) {
-    if constexpr (std::is_same<M, bool>::value) return static_cast<bool>(static_cast<unsigned>(a) & static_cast<unsigned>(b));
-    else return a && b;
+template <class M>
+RECTSAMPLE_AS_INLINE M as_and(const M& a, const M& b) {
+    if constexpr (std::is_same<M, bool>::value)
+        return static_cast<bool>(static_cast<unsigned>(a) & static_cast<unsigned>(b));
+    else
+        return a && b;
 }
-template <class M> RECTSAMPLE_AS_INLINE M as_or(const M& a, const M& b) {
-    if constexpr (std::is_same<M, bool>::value) return static_cast<bool>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
-    else return a || b;
+template <class M>
+RECTSAMPLE_AS_INLINE M as_or(const M& a, const M& b) {
+    if constexpr (std::is_same<M, bool>::value)
+        return static_cast<bool>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
+    else
+        return a || b;
 }
 // min / max / clamp written as the patterns compilers turn into minss / maxss for scalars
 // (through a generic select they become jumps); packets use select.
-template <class T> RECTSAMPLE_AS_INLINE T as_min(const T& a, const T& b) {
-    if constexpr (std::is_floating_point<T>::value) return b < a ? b : a;
-    else return select<T>(b < a, b, a);
+template <class T>
+RECTSAMPLE_AS_INLINE T as_min(const T& a, const T& b) {
+    if constexpr (std::is_floating_point<T>::value)
+        return b < a ? b : a;
+    else
+        return select<T>(b < a, b, a);
 }
-template <class T> RECTSAMPLE_AS_INLINE T as_max(const T& a, const T& b) {
-    if constexpr (std::is_floating_point<T>::value) return a < b ? b : a;
-    else return select<T>(a < b, b, a);
+template <class T>
+RECTSAMPLE_AS_INLINE T as_max(const T& a, const T& b) {
+    if constexpr (std::is_floating_point<T>::value)
+        return a < b ? b : a;
+    else
+        return select<T>(a < b, b, a);
 }
 /// Clamp to [lo, hi]; NaN becomes lo.
-template <class T> RECTSAMPLE_AS_INLINE T as_clamp(const T& x, const T& lo, const T& hi) {
+template <class T>
+RECTSAMPLE_AS_INLINE T as_clamp(const T& x, const T& lo, const T& hi) {
     return as_min(as_max(lo, x), hi);
 }
 
