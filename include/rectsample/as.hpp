@@ -1,0 +1,548 @@
+// rectsample/as.hpp - Angular Stratification (Pekelis & Hery, Pixar memo 14-01, sec. 3.2).
+//
+// Frame: the light is [x0, x1] x [y0, y1] at height h below p (foot-relative coordinates,
+// rect.hpp). The horizontal angle Theta is the angle a line of the light parallel to its x
+// edge, y = yl, subtends at p (the memo: the centre line; default here: the such line nearest
+// to the foot of p, see as_params::near_lines); that line is at distance Dx = sqrt(yl^2 + h^2)
+// from p, so a point x on it is seen at phi(x) = atan(x / Dx) and Theta = phi(x1) - phi(x0).
+// Likewise Gamma along x = xl, Dy = sqrt(xl^2 + h^2). Equiangular in x means
+//     x(u) = Dx tan(phi(x0) + u Theta),   density  f_x(x) = Dx / ((Dx^2 + x^2) Theta),
+// (memo eq. 1's pdf_W: sin^2(a + theta) / (Theta |W1| sin a) is the same function of x).
+// The progressive sampler draws x and y independently (eq. 1); the stratified sampler cuts
+// [x0, x1] at x(i / nx) and [y0, y1] at y(j / ny) and jitters uniformly in each cell
+// (Algorithm 1). Derivations, deviations from the memo and measurements: docs/methods/as.md.
+#pragma once
+
+#include "area.hpp"
+#include "detail/as_hit.hpp"
+#include "detail/as_math.hpp"
+#include "light_sample.hpp"
+#include "rect.hpp"
+
+#include <array>
+
+namespace rectsample {
+
+/// Regime thresholds of AS, decided once per shading point from these and the geometry.
+struct as_params {
+    /// Memo sec. 3.4: if the light's disk ratio r = sqrt(A / pi) / |p - centre| is below this,
+    /// both dimensions are sampled uniformly (pdf = d^2 / (cos theta' w h)).
+    double taylor_eps;
+    /// Per dimension: if the equiangular density varies by less than this (max / min - 1)
+    /// over the light, that dimension is sampled uniformly (the two differ by < this).
+    double uniform_tol;
+    /// Per dimension: if D / max(|x0|, |x1|) is below this, the equiangular density is a spike
+    /// the scalar type cannot resolve (D^2 underflows against x^2): that dimension is uniform.
+    double min_spread;
+    /// Which line each angle is measured along. 0: the light's centre lines (the memo's
+    /// W1/W2/H1/H2). k > 0: the centre line, but no farther from p than k times the nearest
+    /// line of the light parallel to it; 1 (default): the nearest line, which bounds the
+    /// weights cos theta' / pdf by pi^2 (docs/methods/as.md sec. 6).
+    double near_lines;
+
+    template <class S>
+    static constexpr as_params defaults() {
+        if (std::is_same<S, float>::value)
+            return {1.0 / 1024.0, 1.0 / 1048576.0, 9.094947017729282e-13, 1.0};  // 2^-10, 2^-20, 2^-40
+        return {1e-6, 1e-12, 7.888609052210118e-31, 1.0};                        // 2^-100
+    }
+};
+
+namespace detail {
+
+/// One dimension of AS: the 1-D equiangular distribution on [x0, x1] (or its uniform fallback).
+template <class T>
+struct as_axis {
+    T x0, x1, len;  ///< interval relative to the foot of p; len = the light's side (exact)
+    T D;            ///< distance from p to the line the angle is measured along
+    T theta;        ///< angle that line subtends at p (memo's Theta / Gamma)
+    T phi_f;        ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
+    T inv_len;
+    mask_t<T> uniform;     ///< fallback: uniform in this dimension (density 1 / len)
+    T alpha, beta, gamma;  ///< the regime's density as alpha / (beta + gamma x^2): no select in pdf()
+};
+
+/// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
+/// law-of-cosines acos, which loses all digits for small angles).
+template <class T>
+RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D,
+                                             const T& theta, const T& phi_f, const mask_t<T>& force_uniform,
+                                             const as_params& prm) {
+    as_axis<T> A;
+    A.x0 = x0;
+    A.x1 = x1;
+    A.len = len;
+    A.D = D;
+    A.inv_len = inv_len;
+    // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1): accurate for every Theta in (0, pi)
+    A.theta = theta;
+    A.phi_f = phi_f;
+    // distances from the foot to the farthest and nearest points of [x0, x1] (x0 < x1)
+    const T far = as_max(-x0, x1);
+    const T near = as_max(as_max(x0, -x1), lit<T>(0));
+    // equiangular density ratio max/min = (D^2 + far^2) / (D^2 + near^2)
+    const mask_t<T> flat = far * far - near * near <= lit<T>(prm.uniform_tol) * (D * D + near * near);
+    const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
+    // theta is finite and > 0 here unless D or the interval is degenerate
+    const mask_t<T> bad_theta = !as_and<mask_t<T>>(A.theta > lit<T>(0), A.theta < lit<T>(4));
+    A.uniform = as_or<mask_t<T>>(as_or<mask_t<T>>(force_uniform, flat), as_or<mask_t<T>>(spike, bad_theta));
+    // equiangular D / (D^2 Theta + Theta x^2); uniform 1 / (len + 0 x^2)
+    A.alpha = as_sel<T>(A.uniform, lit<T>(1), D);
+    A.beta = as_sel<T>(A.uniform, len, D * D * A.theta);
+    A.gamma = as_sel<T>(A.uniform, lit<T>(0), A.theta);
+    return A;
+}
+
+/// The two halves of as_axis_map (so that two dimensions can share one division).
+template <class T>
+struct as_map_step {
+    T num_x, num_a, q;
+    mask_t<T> left;
+};
+
+template <class T>
+RECTSAMPLE_AS_INLINE as_map_step<T> as_axis_map_begin(const as_axis<T>& A, const T& u) {
+    const T w = u * A.theta;
+    as_map_step<T> m;
+    m.left = w <= A.phi_f;
+    const T ang = detail::as_sel<T>(m.left, w, (lit<T>(1) - u) * A.theta);
+    T s, c;
+    as_sincos(ang, s, c);
+    const T e = detail::as_sel<T>(m.left, A.x0, A.x1);
+    const T g = detail::as_sel<T>(m.left, A.D, -A.D);
+    const T k = detail::as_sel<T>(m.left, A.x0, -A.x1);
+    m.q = detail::as_sel<T>(A.uniform, lit<T>(1), A.D * c - k * s);
+    m.num_x = A.D * (e * c + g * s);
+    m.num_a = (A.D * A.D + e * e) * s;  // distance from the anchor end, times q
+    return m;
+}
+
+template <class T>
+RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const as_map_step<T>& m, const T& inv_q,
+                                          T& x, T& a) {
+    const T xe = m.num_x * inv_q;
+    const T de = m.num_a * inv_q;
+    const T ae = detail::as_sel<T>(m.left, de, A.len - de);
+    const T xu = A.x0 + u * A.len;
+    T xr = detail::as_clamp(detail::as_sel<T>(A.uniform, xu, xe), A.x0, A.x1);
+    xr = detail::as_sel<T>(u <= lit<T>(0), A.x0, detail::as_sel<T>(u >= lit<T>(1), A.x1, xr));
+    T ar = detail::as_sel<T>(A.uniform, u * A.len, ae);
+    ar = detail::as_sel<T>(u <= lit<T>(0), lit<T>(0), detail::as_sel<T>(u >= lit<T>(1), A.len, ar));
+    x = xr;
+    a = detail::as_clamp(ar, lit<T>(0), A.len);
+}
+
+/// u in [0, 1] -> foot-relative x and corner-relative a = x - x0 (memo eq. 1, inverse cdf).
+/// x = D tan(phi0 + u Theta) written as a tangent addition anchored at the nearer pole side:
+///   u Theta <= phi_f :  x = D (x0 c + D s) / q,  a = (D^2 + x0^2) s / q,        q = D c - x0 s,
+///                       (s, c) = sincos(u Theta)
+///   otherwise        :  x = D (x1 c - D s) / q,  a = len - (D^2 + x1^2) s / q,  q = D c + x1 s,
+///                       (s, c) = sincos((1 - u) Theta)
+/// (the memo's law-of-sines step, Algorithm 1 line 24, from either end). Both q are sums of
+/// non-negative terms where used, so x keeps full relative precision near the ends and
+/// absolute precision D*eps near the foot, and a never comes from x - x0 (which would lose
+/// everything for a small light far from the foot).
+template <class T>
+RECTSAMPLE_AS_INLINE void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
+    const as_map_step<T> m = as_axis_map_begin(A, u);
+    as_axis_map_end(A, u, m, lit<T>(1) / m.q, x, a);
+}
+
+/// Both dimensions at once: one division for the two maps (q is a length, q_x q_y cannot overflow).
+template <class T>
+RECTSAMPLE_AS_INLINE void as_map2(const as_axis<T>& X, const as_axis<T>& Y, const vec2<T>& u, T& x, T& a, T& y, T& b) {
+    const as_map_step<T> mx = as_axis_map_begin(X, u.x), my = as_axis_map_begin(Y, u.y);
+    const T inv = lit<T>(1) / (mx.q * my.q);
+    as_axis_map_end(X, u.x, mx, my.q * inv, x, a);
+    as_axis_map_end(Y, u.y, my, mx.q * inv, y, b);
+}
+
+/// Width of the cell [lo, hi] from whichever coordinate is more precise there: foot-relative
+/// x near the foot of p, corner-relative a elsewhere (a small light far away).
+template <class T>
+RECTSAMPLE_AS_INLINE T as_width(const as_axis<T>& A, const T& xlo, const T& xhi, const T& alo, const T& ahi) {
+    const mask_t<T> by_x = detail::as_max(abs(xlo), abs(xhi)) < A.len;
+    return detail::as_sel<T>(by_x, xhi - xlo, ahi - alo);
+}
+
+/// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W),
+/// as num / den so that the two dimensions and the solid-angle factor share one division:
+/// equiangular D / ((D^2 + x^2) Theta), uniform 1 / len.
+template <class T>
+RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, T& den) {
+    num = A.alpha;
+    den = A.beta + A.gamma * (x * x);
+}
+
+/// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division.
+template <class T>
+RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
+                              const T& h) {
+    T nx, dx, ny, dy;
+    as_axis_density(X, x, nx, dx);
+    as_axis_density(Y, y, ny, dy);
+    return (t * nx) * (t * ny) * t / (dx * dy * h);
+}
+
+/// The cdf: u of foot-relative x, a = x - x0 (the inverse of as_axis_map).
+/// u Theta = angle between the rays to x0 and x = atan2(D a, D^2 + x x0).
+template <class T>
+RECTSAMPLE_AS_INLINE T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
+    const T ue = as_atan2(A.D * a, A.D * A.D + x * A.x0) / A.theta;
+    return detail::as_sel<T>(A.uniform, a * A.inv_len, ue);
+}
+
+/// Edges x_k = x(k / n), k = 0..n (foot-relative) and a_k (corner-relative), by Algorithm 1's
+/// incremental tangent addition (lines 23-24), marched from both ends towards the foot so
+/// that no step cancels; (s, c) = sincos(Theta / n):
+///   forward  (x_k <= 0): q = D c - x_k s, x_{k+1} = D (x_k c + D s) / q, a_{k+1} = a_k + (D^2 + x_k^2) s / q
+///   backward (x_k >= 0): q = D c + x_k s, x_{k-1} = D (x_k c - D s) / q, b_{k-1} = b_k + (D^2 + x_k^2) s / q
+/// with b = x1 - x = len - a: the cell widths come out of the step, never from x - x0.
+template <class T>
+void as_axis_march(const as_axis<T>& A, int n, T* xs, T* as) {
+    const T nt = lit<T>(static_cast<long double>(n));
+    const T delta = A.theta / nt;
+    T s, c;
+    as_sincos(delta, s, c);
+    const T Ds = A.D * s, Dc = A.D * c, DD = A.D * A.D;
+    xs[0] = A.x0;
+    as[0] = lit<T>(0);
+    xs[n] = A.x1;
+    as[n] = A.len;
+    T xb = A.x1, bb = lit<T>(0);
+    for (int k = n - 1; k >= 1; --k) {
+        const T inv = lit<T>(1) / (Dc + xb * s);
+        bb = bb + (DD + xb * xb) * s * inv;
+        xb = A.D * (xb * c - Ds) * inv;
+        xs[k] = xb;
+        as[k] = A.len - bb;
+    }
+    T xf = A.x0, af = lit<T>(0);
+    for (int k = 1; k < n; ++k) {
+        const T inv = lit<T>(1) / (Dc - xf * s);
+        af = af + (DD + xf * xf) * s * inv;
+        xf = A.D * (xf * c + Ds) * inv;
+        const T kt = lit<T>(static_cast<long double>(k));
+        const mask_t<T> fwd = kt * delta <= A.phi_f;
+        const T au = (kt / nt) * A.len;
+        const T xk = detail::as_sel<T>(A.uniform, A.x0 + au, detail::as_sel<T>(fwd, xf, xs[k]));
+        const T ak = detail::as_sel<T>(A.uniform, au, detail::as_sel<T>(fwd, af, as[k]));
+        xs[k] = detail::as_max(detail::as_clamp(xk, A.x0, A.x1), xs[k - 1]);
+        as[k] = detail::as_max(detail::as_clamp(ak, lit<T>(0), A.len), as[k - 1]);
+    }
+}
+
+/// The shared per-shading-point setup of both AS samplers.
+template <class T>
+struct as_setup {
+    rect_view<T> v;
+    as_axis<T> ax, ay;
+    T h_safe;  ///< h where valid, 1 elsewhere (no division by zero)
+
+    RECTSAMPLE_AS_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm) : v(light, p) {
+        const T h = v.f.h;
+        const T hh = h * h;
+        // centre of the light relative to the foot of p (T precision is enough for the
+        // sec. 3.4 test; the memo's centre-line distances are recomputed in the wide type)
+        T xc = (v.f.x0 + v.f.x1) * lit<T>(0.5), yc = (v.f.y0 + v.f.y1) * lit<T>(0.5);
+        // nearest lines: the line of the light parallel to each edge that is closest to the foot
+        // |clamp(0, y0, y1)|, branch-free (y0 < y1)
+        const T yn = detail::as_max(detail::as_max(v.f.y0, -v.f.y1), lit<T>(0));
+        const T xn = detail::as_max(detail::as_max(v.f.x0, -v.f.x1), lit<T>(0));
+        T dx = sqrt(yn * yn + hh), dy = sqrt(xn * xn + hh);
+        if (!(prm.near_lines == 1.0)) {
+            using VT = value_traits<T>;
+            using W = wide_t<T>;
+            // (y0 + y1) / 2 in T would cancel to eps * ly, not small against h at grazing incidence
+            auto w = [](const vec3<T>& q) { return vec3<W>{VT::widen(q.x), VT::widen(q.y), VT::widen(q.z)}; };
+            const vec3<W> d = w(p) - w(light.s);
+            const T xcw = VT::narrow(VT::widen(light.lx * lit<T>(0.5)) - dot(d, w(light.ux)));
+            const T ycw = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
+            const T cx = sqrt(ycw * ycw + hh), cy = sqrt(xcw * xcw + hh);
+            if (prm.near_lines > 0) {
+                const T k = lit<T>(prm.near_lines);
+                dx = detail::as_min(cx, k * dx);
+                dy = detail::as_min(cy, k * dy);
+            } else {
+                dx = cx;
+                dy = cy;
+            }
+        }
+        // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2 -> uniform area in both dimensions
+        const T eps = lit<T>(prm.taylor_eps);
+        const T area = light.lx * light.ly;
+        const mask_t<T> taylor = area < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + hh);
+        const T inv_area = lit<T>(1) / area;
+        // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1), accurate for every Theta in (0, pi); phi_f = atan(-x0 / D)
+        T tx, ty, fx, fy;
+        angles(dx, v.f.x0, v.f.x1, light.lx, dy, v.f.y0, v.f.y1, light.ly, tx, fx, ty, fy);
+        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, taylor, prm);
+        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, taylor, prm);
+        h_safe = detail::as_sel<T>(v.f.valid, h, lit<T>(1));
+    }
+
+    /// The four setup angles (memo sec. 3.2's Theta and Gamma, and the anchor switches).
+    static RECTSAMPLE_AS_INLINE void angles(const T& dx, const T& x0, const T& x1, const T& lx, const T& dy,
+                                            const T& y0, const T& y1, const T& ly, T& tx, T& fx, T& ty, T& fy) {
+#ifdef RECTSAMPLE_AS_VEC4
+        if constexpr (std::is_same<T, float>::value) {
+            const float yy[4] = {dx * lx, -x0, dy * ly, -y0}, xx[4] = {dx * dx + x0 * x1, dx, dy * dy + y0 * y1, dy};
+            float rr[4];
+            as_atan2_x4(yy, xx, rr);
+            tx = rr[0];
+            fx = rr[1];
+            ty = rr[2];
+            fy = rr[3];
+            return;
+        }
+#endif
+        as_atan2_pair(dx * lx, dx * dx + x0 * x1, -x0, dx, tx, fx);
+        as_atan2_pair(dy * ly, dy * dy + y0 * y1, -y0, dy, ty, fy);
+    }
+
+    /// Foot-relative coordinates of where wi meets the light's plane (computed from the
+    /// direction, not as a + x0, to keep precision near the foot).
+    RECTSAMPLE_AS_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
+        x = as_clamp(hit.t * dot(wi, v.ux), ax.x0, ax.x1);
+        y = as_clamp(hit.t * dot(wi, v.uy), ay.x0, ay.x1);
+    }
+};
+
+}  // namespace detail
+
+/// AS, progressive form (memo sec. 3.2, eq. 1): theta ~ U(0, Theta), gamma ~ U(0, Gamma)
+/// independently, mapped to the light along its centre lines.
+template <class T>
+class as_progressive_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+
+    RECTSAMPLE_AS_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
+                                                const as_params& prm = as_params::defaults<scalar_t<T>>())
+        : s_(light, p, prm) {}
+
+    mask valid() const { return s_.v.f.valid; }
+
+    /// Memo eq. 1: pdf = f_x(x) f_y(y) d^2 / cos theta' = f_x f_y d^3 / h [1/sr], exact for each regime.
+    RECTSAMPLE_AS_INLINE light_sample<T> sample(const vec2<T>& u) const {
+        T x, a, y, b;
+        detail::as_map2(s_.ax, s_.ay, u, x, a, y, b);
+        light_sample<T> r;
+        s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
+        const T d = r.distance;
+        r.pdf = detail::as_pdf(s_.ax, s_.ay, x, y, d, s_.h_safe);
+        r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
+        r.valid = s_.v.f.valid;
+        return detail::sanitize(r);
+    }
+
+    /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
+    RECTSAMPLE_AS_INLINE T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
+        T x, y;
+        s_.hit_xy(h, wi, x, y);
+        const T t = h.t;
+        const T pdf = detail::as_pdf(s_.ax, s_.ay, x, y, t, s_.h_safe);
+        // pdf > 0 && pdf < inf (false for NaN)
+        const mask ok = detail::as_and<mask>(
+            h.inside,
+            detail::as_and<mask>(pdf > lit<T>(0), pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity())));
+        return detail::as_sel<T>(ok, pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
+        T x, y;
+        s_.hit_xy(h, wi, x, y);
+        const T a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len), b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        light_inverse<T> r;
+        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
+               detail::as_clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
+        r.valid = h.inside;
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
+    /// Which dimensions fell back to uniform (for tests and the study).
+    mask uniform_x() const { return s_.ax.uniform; }
+    mask uniform_y() const { return s_.ay.uniform; }
+
+private:
+    detail::as_setup<T> s_;
+};
+
+/// AS, stratified form (memo sec. 3.2, Algorithm 1): nx x ny equiangular cells, one jitter,
+/// uniform in area, in each.
+template <class T>
+class as_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+    /// sample_all marches edges into buffers of this many cells per side; beyond, it computes
+    /// every cell's edges directly.
+    static constexpr int max_march = 64;
+
+    as_sampler(const rect<T>& light, const vec3<T>& p, int nx, int ny,
+               const as_params& prm = as_params::defaults<scalar_t<T>>())
+        : s_(light, p, prm),
+          nx_(nx > 0 ? nx : 1),
+          ny_(ny > 0 ? ny : 1),
+          ntx_(lit<T>(static_cast<long double>(nx_))),
+          nty_(lit<T>(static_cast<long double>(ny_))),
+          weight_(lit<T>(1) / lit<T>(static_cast<long double>(nx_) * static_cast<long double>(ny_))),
+          ok_(nx > 0 && ny > 0) {}
+
+    mask valid() const { return s_.v.f.valid && mask(ok_); }
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
+
+    /// Sample of cell (i, j) jittered by xi in [0,1)^2. pdf = the stratified mixture's density
+    /// there, Algorithm 1 line 40: d^2 / (cos theta' Lx Ly N) [1/sr].
+    light_sample<T> sample(int i, int j, const vec2<T>& xi) const {
+        return cell_sample(lit<T>(static_cast<long double>(i)), lit<T>(static_cast<long double>(j)), xi);
+    }
+
+    /// u in [0,1)^2 -> cell (floor(u nx), floor(u ny)) jittered by the fractional parts: the
+    /// same mixture as one sample(i, j, xi) per cell, as a map the generic harness can use.
+    light_sample<T> sample(const vec2<T>& u) const {
+        T i, j, fx, fy;
+        split(u.x, ntx_, i, fx);
+        split(u.y, nty_, j, fy);
+        return cell_sample(i, j, {fx, fy});
+    }
+
+    /// All nx * ny cells like Algorithm 1 (x outer, y inner; cell edges by tangent addition),
+    /// calling f(light_sample, weight = 1 / N) with jitter pairs from next().
+    template <class Next, class F>
+    void sample_all(Next&& next, F&& f) const {
+        if (nx_ > max_march || ny_ > max_march) {
+            for (int i = 0; i < nx_; ++i)
+                for (int j = 0; j < ny_; ++j) f(sample(i, j, next()), weight_);
+            return;
+        }
+        std::array<T, max_march + 1> ex, ea, ey, eb;
+        std::array<T, max_march> wy, cy;
+        detail::as_axis_march(s_.ax, nx_, ex.data(), ea.data());
+        detail::as_axis_march(s_.ay, ny_, ey.data(), eb.data());
+        for (int j = 0; j < ny_; ++j) {
+            wy[idx(j)] = detail::as_width(s_.ay, ey[idx(j)], ey[idx(j + 1)], eb[idx(j)], eb[idx(j + 1)]);
+            cy[idx(j)] = lit<T>(1) / (wy[idx(j)] * nty_);
+        }
+        const mask ok = valid();
+        for (int i = 0; i < nx_; ++i) {
+            const cell cx{ex[idx(i)], ea[idx(i)],
+                          detail::as_width(s_.ax, ex[idx(i)], ex[idx(i + 1)], ea[idx(i)], ea[idx(i + 1)])};
+            const T kx = lit<T>(1) / (s_.h_safe * cx.w * ntx_);
+            for (int j = 0; j < ny_; ++j) {
+                const vec2<T> xi = next();
+                const cell cyj{ey[idx(j)], eb[idx(j)], wy[idx(j)]};
+                f(finish(cx, cyj, xi, kx * cy[idx(j)], ok), weight_);
+            }
+        }
+    }
+
+    /// Density of wi w.r.t. solid angle: the mixture density of the cell wi hits (for MIS).
+    T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
+        T x, y, a, b, i, j;
+        cell cx, cy;
+        locate(h, wi, x, y, a, b, i, j, cx, cy);
+        const T t = h.t;
+        const T pdf = t * t * t / (s_.h_safe * (cx.w * ntx_) * (cy.w * nty_));
+        return detail::as_sel<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
+        T x, y, a, b, i, j;
+        cell cx, cy;
+        locate(h, wi, x, y, a, b, i, j, cx, cy);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        const T fx = detail::as_clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
+        const T fy = detail::as_clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
+        light_inverse<T> r;
+        r.u = {detail::as_clamp((i + fx) / ntx_, lit<T>(0), top), detail::as_clamp((j + fy) / nty_, lit<T>(0), top)};
+        r.valid = h.inside && valid();
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
+    mask uniform_x() const { return s_.ax.uniform; }
+    mask uniform_y() const { return s_.ay.uniform; }
+
+private:
+    static std::size_t idx(int k) { return static_cast<std::size_t>(k); }
+
+    /// u -> cell index (as T, in [0, n-1]) and position in the cell, in [0, 1).
+    static void split(const T& u, const T& n, T& cell, T& frac) {
+        using std::floor;
+        const T t = u * n;
+        cell = detail::as_clamp(floor(t), lit<T>(0), n - lit<T>(1));
+        frac = detail::as_clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
+    }
+
+    /// One dimension of a cell: lower edge (foot- and corner-relative) and width.
+    struct cell {
+        T x, a, w;
+    };
+
+    /// Cell c of an axis: edges x(c / n) and x((c + 1) / n).
+    static cell edges(const detail::as_axis<T>& A, const T& c, const T& n) {
+        T xlo, alo, xhi, ahi;
+        detail::as_axis_map(A, c / n, xlo, alo);
+        detail::as_axis_map(A, (c + lit<T>(1)) / n, xhi, ahi);
+        return {xlo, alo, detail::as_width(A, xlo, xhi, alo, ahi)};
+    }
+
+    /// Position of (x, a) within the cell, in [0, 1], from the same coordinate as the width.
+    static T in_cell(const detail::as_axis<T>& A, const cell& k, const T& x, const T& a) {
+        const mask_t<T> by_x = abs(x) < A.len;
+        return detail::as_sel<T>(by_x, x - k.x, a - k.a) / k.w;
+    }
+
+    light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
+        const cell cx = edges(s_.ax, i, ntx_), cy = edges(s_.ay, j, nty_);
+        const T k = lit<T>(1) / (s_.h_safe * (cx.w * ntx_) * (cy.w * nty_));
+        const mask ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
+        return finish(cx, cy, xi, k, ok);
+    }
+
+    /// The point at jitter xi in the cell; pdf = d^3 * k with k = 1 / (h Lx Ly N).
+    light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
+        const T x = detail::as_clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1),
+                y = detail::as_clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
+        const T a = detail::as_clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len),
+                b = detail::as_clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
+        light_sample<T> r;
+        s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
+        const T d = r.distance;
+        r.pdf = d * d * d * k;
+        r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
+        r.valid = ok;
+        return detail::sanitize(r);
+    }
+
+    /// Hit point of wi, its cell and the cell's edges.
+    void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& a, T& b, T& i, T& j, cell& cx,
+                cell& cy) const {
+        s_.hit_xy(h, wi, x, y);
+        a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len);
+        b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
+        T fx, fy;
+        split(detail::as_axis_cdf(s_.ax, x, a), ntx_, i, fx);
+        split(detail::as_axis_cdf(s_.ay, y, b), nty_, j, fy);
+        cx = edges(s_.ax, i, ntx_);
+        cy = edges(s_.ay, j, nty_);
+    }
+
+    detail::as_setup<T> s_;
+    int nx_, ny_;
+    T ntx_, nty_, weight_;
+    bool ok_;
+};
+
+}  // namespace rectsample
