@@ -19,6 +19,9 @@ rectsample_test(test_core core test_core.cpp)
 rectsample_test(test_harness harness test_harness.cpp)
 rectsample_test(test_area_properties properties test_area_properties.cpp)
 rectsample_test(test_bad_input bad-input test_bad_input.cpp)
+rectsample_test(test_as as test_as.cpp)
+rectsample_test(test_aa aa test_aa.cpp)
+rectsample_test(test_as_aa_properties properties test_as_aa_properties.cpp)
 
 # SIMD: std::experimental::native_simd<float> at x86-64-v3 (8 lanes) when the compiler can target it
 include(CheckCXXCompilerFlag)

@@ -45,8 +45,8 @@ double aa_estimate(const aa_sampler<double>& S, const vec3<double>& nf, int reps
     std::uniform_real_distribution<double> U(0, 1);
     double m = 0;
     for (int r = 0; r < reps; ++r)
-        for (int i = 0; i < S.n(); ++i)
-            for (int j = 0; j < S.n(); ++j) {
+        for (int i = 0; i < S.nx(); ++i)
+            for (int j = 0; j < S.nx(); ++j) {
                 const aa_sample<double> s = S.sample(i, j, {U(g), U(g)});
                 m += -dot(s.ls.wi, nf) * s.weight;
             }
@@ -99,7 +99,7 @@ TEST_CASE("aa: ls.pdf is the exact density of the jittered samples", "[aa][pdf]"
         const aa_sampler<double> A(s.light, s.p, 1 + c % 7);
         const area_sampler<double> B(s.light, s.p);
         for (int k = 0; k < 4; ++k) {
-            const int i = k % A.n(), j = (k * 3) % A.n();
+            const int i = k % A.nx(), j = (k * 3) % A.nx();
             const aa_sample<double> a = A.sample(i, j, {U(g), U(g)});
             REQUIRE(a.ls.valid);
             // the union of the jittered cells is uniform in area: the area pdf at that direction

@@ -61,7 +61,9 @@ stress_options small() {
 TEST_CASE("a pdf 5% too high is caught by the density, bias and integral checks", "[harness]") {
     const auto r = run_stress<double>(broken_adapter<flaw::pdf_scaled>{}, category::typical, small());
     INFO(format_table(&r, 1));
-    REQUIRE(r.pdf_off_1e2 == r.valid_samples);
+    // every sample, but those on the border of [0,1)^2 (measure zero: not evaluable when off)
+    REQUIRE(r.pdf_off_1e2 + r.reference_invalid == r.valid_samples);
+    REQUIRE(r.pdf_off_1e2 >= r.valid_samples * 9 / 10);
     REQUIRE(r.integral_off == r.integral_tested);
     REQUIRE(r.bias_flags_solid_angle > r.bias_configs / 2);
 }

@@ -6,6 +6,7 @@
 #include <rectsample/testing/adapters.hpp>
 
 #include <cmath>
+#include <type_traits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,29 +18,52 @@ template <class F>
 bool with_method(std::string_view name, F&& f) {
     using namespace rectsample::testing;
     if (name == "area") return f(area_adapter{}), true;
+    if (name == "as") return f(as_adapter{}), true;
+    if (name == "as-progressive") return f(as_progressive_adapter{}), true;
+    if (name == "aa") return f(aa_adapter{}), true;
+    if (name == "aa-memo") return f(aa_memo_adapter{}), true;
     return false;
 }
 
-inline std::vector<std::string> method_names() { return {"area"}; }
+inline std::vector<std::string> method_names() { return {"area", "aa", "aa-memo", "as", "as-progressive"}; }
+
+/// The nx x ny grid for n samples: nx the largest divisor of n not above sqrt(n).
+inline void grid_for(int n, int& nx, int& ny) {
+    nx = 1;
+    for (int d = 1; d * d <= n; ++d)
+        if (n % d == 0) nx = d;
+    ny = n / nx;
+}
+
+namespace detail {
+template <class A, class = void> struct has_estimator : std::false_type {};
+template <class A>
+struct has_estimator<A, std::void_t<decltype(std::declval<const A&>().estimate(
+                            std::declval<const rect<float>&>(), std::declval<const vec3<float>&>(),
+                            std::declval<const vec3<float>&>(), 1, 1, std::declval<float (*)(const vec3<float>&)>(),
+                            std::declval<vec2<float> (*)()>()))>> : std::true_type {};
+}  // namespace detail
 
 /// Each method's own estimator of the integral of g(wi) over the light's solid angle with n
-/// samples: stratified sqrt(n) x sqrt(n) when n is a square (independent otherwise), and with
-/// the method's native strata / weights where it has them. `next()` returns a vec2<T> in [0,1)^2.
-/// False if the method is unknown.
+/// samples on an nx x ny grid (grid_for): the method's native strata and weights where it has
+/// them (AS, AA), jittered strata driving sample() otherwise. `next()` returns a vec2<T> in
+/// [0,1)^2. False if the method is unknown.
 template <class T, class G, class Next>
 bool estimate(std::string_view name, const rect<T>& light, const vec3<T>& p, const vec3<T>& n, int count, G&& g,
               Next&& next, double& result) {
     result = 0;
-    const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(count))));
-    const bool square = side * side == count;
+    int nx, ny;
+    grid_for(count < 1 ? 1 : count, nx, ny);
     return with_method(name, [&](const auto& adapter) {
-        const auto s = adapter.template make<T>(light, p, n);
-        auto add = [&](const light_sample<T>& ls, T w) {
-            if (ls.valid) result += static_cast<double>(w * g(ls.wi) / ls.pdf);
-        };
-        if (square) sample_stratified(s, side, side, next, add);
-        else
-            for (int k = 0; k < count; ++k) add(s.sample(next()), T(1) / static_cast<T>(count));
+        using A = std::decay_t<decltype(adapter)>;
+        if constexpr (detail::has_estimator<A>::value) {
+            result = adapter.estimate(light, p, n, nx, ny, g, next);
+        } else {
+            const auto s = adapter.template make<T>(light, p, n);
+            sample_stratified(s, nx, ny, next, [&](const light_sample<T>& ls, T w) {
+                if (ls.valid) result += static_cast<double>(w * g(ls.wi) / ls.pdf);
+            });
+        }
     });
 }
 

@@ -59,10 +59,13 @@ public:
     using mask = mask_t<T>;
 
     aa_sampler(const rect<T>& light, const vec3<T>& p, int n, const aa_params& prm = aa_params::defaults<scalar_t<T>>())
-        : v_(light, p), n_(n > 0 ? n : 1), ok_(n > 0) {
-        const T nt = lit<T>(static_cast<long double>(n_));
-        dx_ = light.lx / nt;
-        dy_ = light.ly / nt;
+        : aa_sampler(light, p, n, n, prm) {}
+
+    /// nx x ny equal-area cells (rectangular cells when nx != ny: any sample count factors).
+    aa_sampler(const rect<T>& light, const vec3<T>& p, int nx, int ny, const aa_params& prm)
+        : v_(light, p), nx_(nx > 0 ? nx : 1), ny_(ny > 0 ? ny : 1), ok_(nx > 0 && ny > 0) {
+        dx_ = light.lx / lit<T>(static_cast<long double>(nx_));
+        dy_ = light.ly / lit<T>(static_cast<long double>(ny_));
         inv_area_ = lit<T>(1) / (light.lx * light.ly);
         cell_area_ = dx_ * dy_;
         const T rmin = detail::as_min(dx_, dy_) * lit<T>(0.5);
@@ -77,15 +80,16 @@ public:
     }
 
     mask valid() const { return v_.f.valid && mask(ok_); }
-    int n() const { return n_; }
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
 
     /// Cell (i, j) jittered by xi (memo sec. 3.1 steps 1-2) and its weight omega(C_k) (step 3, eq. 2).
     aa_sample<T> sample(int i, int j, const vec2<T>& xi) const {
         const T fi = lit<T>(static_cast<long double>(i)), fj = lit<T>(static_cast<long double>(j));
-        const T a = detail::as_clamp((fi + xi.x) * dx_, lit<T>(0), dx_ * lit<T>(static_cast<long double>(n_)));
-        const T b = detail::as_clamp((fj + xi.y) * dy_, lit<T>(0), dy_ * lit<T>(static_cast<long double>(n_)));
+        const T a = detail::as_clamp((fi + xi.x) * dx_, lit<T>(0), v_.lx);
+        const T b = detail::as_clamp((fj + xi.y) * dy_, lit<T>(0), v_.ly);
         aa_sample<T> r;
-        r.ls = point(a, b, valid() && mask(i >= 0 && i < n_ && j >= 0 && j < n_));
+        r.ls = point(a, b, valid() && mask(i >= 0 && i < nx_ && j >= 0 && j < ny_));
         // cell centre relative to the foot of p
         const T xc = v_.f.x0 + (fi + lit<T>(0.5)) * dx_, yc = v_.f.y0 + (fj + lit<T>(0.5)) * dy_;
         const T dc2 = xc * xc + yc * yc + v_.f.h * v_.f.h;
@@ -136,7 +140,7 @@ private:
     }
 
     detail::rect_view<T> v_;
-    int n_;
+    int nx_, ny_;
     bool ok_;
     bool oblique_ = true;
     T dx_, dy_, inv_area_, cell_area_, k_, inv_h_;

@@ -20,6 +20,7 @@
 #include "rect.hpp"
 
 #include <array>
+#include <vector>
 
 namespace rectsample {
 
@@ -399,6 +400,11 @@ public:
     int nx() const { return nx_; }
     int ny() const { return ny_; }
 
+    /// The cells' edges in rectangle coordinates (corner-relative: 0 ... lx, nx + 1 values; and
+    /// 0 ... ly, ny + 1 values): where the mixture density jumps (for quadrature, visualisation).
+    std::vector<T> cell_edges_x() const { return edges(s_.ax, nx_); }
+    std::vector<T> cell_edges_y() const { return edges(s_.ay, ny_); }
+
     /// Sample of cell (i, j) jittered by xi in [0,1)^2. pdf = the stratified mixture's density
     /// there, Algorithm 1 line 40: d^2 / (cos theta' Lx Ly N) [1/sr].
     light_sample<T> sample(int i, int j, const vec2<T>& xi) const {
@@ -475,6 +481,11 @@ public:
     mask uniform_y() const { return s_.ay.uniform; }
 
 private:
+    static std::vector<T> edges(const detail::as_axis<T>& A, int n) {
+        std::vector<T> x(static_cast<std::size_t>(n) + 1), a(static_cast<std::size_t>(n) + 1);
+        detail::as_axis_march(A, n, x.data(), a.data());
+        return a;
+    }
     static std::size_t idx(int k) { return static_cast<std::size_t>(k); }
 
     /// u -> cell index (as T, in [0, n-1]) and position in the cell, in [0, 1).

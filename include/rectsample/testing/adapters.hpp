@@ -1,5 +1,5 @@
 // rectsample/testing/adapters.hpp - how a sampler plugs into the checks, the stress tool and
-// the benchmarks: a small adapter type.
+// the benchmarks: a small adapter type. rectsample's own methods are adapted here.
 //
 //   struct my_adapter {
 //       static constexpr const char* name = "mine";
@@ -13,10 +13,17 @@
 //   };
 //
 // The sampler returned needs sample(vec2) -> light_sample and pdf(vec3); invert(vec3) when
-// has_inverse. docs/testing.md has a complete example for a user's own sampler.
+// has_inverse. An adapter may also provide its method's own estimator,
+//   template <class T, class G, class Next>
+//   double estimate(light, p, n, nx, ny, g, next) const;   // of the integral of g over the light
+// (stratified methods, AA's weights); tools::estimate uses it. docs/testing.md has a complete
+// example for a user's own sampler.
 #pragma once
 
+#include "../aa.hpp"
 #include "../area.hpp"
+#include "../as.hpp"
+#include "../stratify.hpp"
 
 namespace rectsample::testing {
 
@@ -30,5 +37,69 @@ struct area_adapter {
         return area_sampler<Compute>(light, p);
     }
 };
+
+/// Angular stratification, progressive form (memo eq. 1).
+struct as_progressive_adapter {
+    static constexpr const char* name = "as-progressive";
+    static constexpr bool has_inverse = true;
+    static constexpr bool unbiased = true;
+    template <class Compute, class Target = Compute>
+    as_progressive_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
+        return as_progressive_sampler<Compute>(light, p, as_params::defaults<Target>());
+    }
+};
+
+/// Angular stratification, stratified form (memo Algorithm 1). The generic checks see it
+/// through its u-form over 4 x 4 cells; its own estimator marches nx x ny cells.
+struct as_adapter {
+    static constexpr const char* name = "as";
+    static constexpr bool has_inverse = true;
+    static constexpr bool unbiased = true;
+    template <class Compute, class Target = Compute>
+    as_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&, int nx = 4,
+                             int ny = 4) const {
+        return as_sampler<Compute>(light, p, nx, ny, as_params::defaults<Target>());
+    }
+    template <class T, class G, class Next>
+    double estimate(const rect<T>& light, const vec3<T>& p, const vec3<T>& n, int nx, int ny, G&& g, Next&& next) const {
+        double e = 0;
+        make<T>(light, p, n, nx, ny).sample_all(next, [&](const light_sample<T>& ls, T w) {
+            if (ls.valid) e += static_cast<double>(w * g(ls.wi) / ls.pdf);
+        });
+        return e;
+    }
+};
+
+/// Angular approximation (memo sec. 3.1), consistent form or the memo's literal one. Its
+/// sample() / pdf() are the exact (uniform area) density of its jittered points; its own
+/// estimator uses the approximate cell weights, biased by design.
+template <bool Memo>
+struct aa_adapter_t {
+    static constexpr const char* name = Memo ? "aa-memo" : "aa";
+    static constexpr bool has_inverse = true;
+    static constexpr bool unbiased = true;  // of the generic (exact pdf) form; estimate() is biased
+    template <class Target>
+    static aa_params params() {
+        return Memo ? aa_params::literal<Target>() : aa_params::defaults<Target>();
+    }
+    template <class Compute, class Target = Compute>
+    aa_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&, int nx = 4,
+                             int ny = 4) const {
+        return aa_sampler<Compute>(light, p, nx, ny, params<Target>());
+    }
+    template <class T, class G, class Next>
+    double estimate(const rect<T>& light, const vec3<T>& p, const vec3<T>& n, int nx, int ny, G&& g, Next&& next) const {
+        const aa_sampler<T> s = make<T>(light, p, n, nx, ny);
+        double e = 0;
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const aa_sample<T> a = s.sample(i, j, next());
+                if (a.ls.valid) e += static_cast<double>(a.weight * g(a.ls.wi));
+            }
+        return e;
+    }
+};
+using aa_adapter = aa_adapter_t<false>;
+using aa_memo_adapter = aa_adapter_t<true>;
 
 }  // namespace rectsample::testing

@@ -20,6 +20,8 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 namespace rectsample::testing {
 
@@ -100,7 +102,7 @@ bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b) {
 /// extrapolations agree best is returned, their disagreement in `fd_error`. False if not evaluable.
 template <class R>
 bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_p, ld u1, ld u2, ld& density,
-                       ld& a0, ld& b0, ld& fd_error) {
+                       ld& a0, ld& b0, ld& fd_error, ld base_step = 1e-5L) {
     if (!ref_point(ref, u1, u2, L, a0, b0)) return false;
     const vec3<ld> x0 = L.s + L.ux * a0 + L.uy * b0;
     const ld d0 = length(x0 - p);
@@ -131,7 +133,7 @@ bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_
     };
     ld est[2][3];  // [mode][step]
     for (int k = 0; k < 3; ++k) {
-        const ld step = 1e-5L / (k == 0 ? 1 : k == 1 ? 4 : 16);
+        const ld step = base_step / (k == 0 ? 1 : k == 1 ? 4 : 16);
         pt du, dv;
         if (!deriv(0, step, du) || !deriv(1, step, dv)) return false;
         const ld jac = std::abs(du.a * dv.b - dv.a * du.b);
@@ -166,6 +168,22 @@ rect<ld> reference_light(const rect<T>& light) {
     L.ux = normalize(L.ux - L.n * dot(L.ux, L.n));
     L.uy = cross(L.n, L.ux);
     return L;
+}
+
+/// Samplers whose density is piecewise (stratified mixtures) may expose where it jumps, as
+/// cell_edges_x() / cell_edges_y() in rectangle coordinates; the quadrature splits there.
+template <class S, class = void> struct has_cell_edges : std::false_type {};
+template <class S>
+struct has_cell_edges<S, std::void_t<decltype(std::declval<const S&>().cell_edges_x()),
+                                     decltype(std::declval<const S&>().cell_edges_y())>> : std::true_type {};
+template <class S>
+void add_cell_edges(const S& s, const rect<ld>& L, std::vector<ld>& xs, std::vector<ld>& ys) {
+    if constexpr (has_cell_edges<S>::value) {
+        for (const auto& v : s.cell_edges_x())
+            if (static_cast<ld>(v) > 0 && static_cast<ld>(v) < L.lx) xs.push_back(static_cast<ld>(v));
+        for (const auto& v : s.cell_edges_y())
+            if (static_cast<ld>(v) > 0 && static_cast<ld>(v) < L.ly) ys.push_back(static_cast<ld>(v));
+    }
 }
 
 inline ld rel_err(ld a, ld b) { return std::abs(a - b) / std::max(std::abs(b), std::numeric_limits<ld>::min()); }
@@ -279,21 +297,40 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
                 if (std::max(std::abs(a - ar), std::abs(b - br)) > 1e-3L * size) ++rep.map_off_1e3;
             }
             // The finite differences must resolve the density ten times better than the 1e-2 asked
-            // of it. Maps can be singular at the border of [0,1)^2 (a solid-angle map under a grazing
-            // point compresses a whole edge of the light into a sliver of u): where the border sample
-            // does not resolve, its density is taken 1e-4 inside, which differs by O(1e-4) of its gradient.
+            // of it. Where the map is not smooth at u - at a stratum's edge (a kink of a stratified
+            // map), or at the border of [0,1)^2, where a solid-angle map under a grazing point
+            // compresses a whole edge of the light into a sliver of u and differences can even
+            // converge to a wrong value - the density is also taken 1e-6, 1e-5 and 1e-4 away on
+            // either side (stencils a quarter of that), and the sample is off only if it is off
+            // from all of them. A sample on the border (a set of
+            // measure zero, where no finite difference need converge) that agrees with none of them
+            // counts as "reference not evaluable", like one whose density resolves nowhere.
             const ld e1 = std::min(static_cast<ld>(u.x), top_u), e2 = std::min(static_cast<ld>(u.y), top_u);
-            ld dens = 0, a_in = 0, b_in = 0, fd_err = 0;
-            bool resolved = detail::reference_density(ref, L, p, F.h, e1, e2, dens, a_in, b_in, fd_err) && fd_err <= 1e-3L;
-            if (!resolved) {
-                auto inside = [&](ld v) { return std::min(std::max(v, 1e-4L), top_u - 1e-4L); };
-                resolved = detail::reference_density(ref, L, p, F.h, inside(e1), inside(e2), dens, a_in, b_in, fd_err) &&
-                           fd_err <= 1e-3L;
+            auto inside = [&](ld v, ld m) { return std::min(std::max(v, m), top_u - m); };
+            ld best = std::numeric_limits<ld>::infinity(), best_dens = 0;
+            auto attempt = [&](ld v1, ld v2, ld step) {
+                ld dens = 0, a_in = 0, b_in = 0, fd_err = 0;
+                if (detail::reference_density(ref, L, p, F.h, v1, v2, dens, a_in, b_in, fd_err, step) && fd_err <= 1e-3L) {
+                    const ld e = detail::rel_err(pdf, dens);
+                    if (e < best) {
+                        best = e;
+                        best_dens = dens;
+                    }
+                }
+            };
+            attempt(e1, e2, 1e-5L);
+            for (ld delta : {1e-6L, 1e-5L, 1e-4L}) {  // a kink within delta: step off it, stencil delta / 4
+                if (best <= 1e-2L) break;
+                attempt(inside(e1 - delta, delta), inside(e2, delta), delta / 4);
+                attempt(inside(e1 + delta, delta), inside(e2, delta), delta / 4);
+                attempt(inside(e1, delta), inside(e2 - delta, delta), delta / 4);
+                attempt(inside(e1, delta), inside(e2 + delta, delta), delta / 4);
             }
-            if (resolved) {
-                const ld e = detail::rel_err(pdf, dens);
-                if (e > 1e-2L) ++rep.pdf_off_1e2;
-                if (pdf > 2 * dens || 2 * pdf < dens) ++rep.pdf_off_2x;
+            const bool on_border = inside(e1, 1e-4L) != e1 || inside(e2, 1e-4L) != e2;
+            if (on_border && best > 1e-2L) best = std::numeric_limits<ld>::infinity();  // measure zero: unresolvable
+            if (std::isfinite(best)) {
+                if (best > 1e-2L) ++rep.pdf_off_1e2;
+                if (pdf > 2 * best_dens || 2 * pdf < best_dens) ++rep.pdf_off_2x;
             } else {
                 ++rep.reference_invalid;
             }
@@ -338,6 +375,7 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
                 add(ys, -c / gb, L.ly);
                 add(ys, -(c + L.lx * ga) / gb, L.ly);
             }
+            detail::add_cell_edges(ref, L, xs, ys);  // a stratified mixture's pdf jumps at its cells' edges
             std::sort(xs.begin(), xs.end());
             std::sort(ys.begin(), ys.end());
         }

@@ -67,7 +67,10 @@ chi2_result run_chi2(const Adapter& adapter, category cat, const chi2_options& o
             const ld q = detail::pdf_at(ref, d / dist);
             return std::isfinite(q) ? q * F.h / (dist * dist * dist) : 0;
         };
-        const std::vector<ld> gx = graded_breaks(0, L.lx, -F.x0, F.h), gy = graded_breaks(0, L.ly, -F.y0, F.h);
+        std::vector<ld> gx = graded_breaks(0, L.lx, -F.x0, F.h), gy = graded_breaks(0, L.ly, -F.y0, F.h);
+        detail::add_cell_edges(ref, L, gx, gy);
+        std::sort(gx.begin(), gx.end());
+        std::sort(gy.begin(), gy.end());
         double total = 0;
         for (int j = 0; j < R; ++j)
             for (int i = 0; i < R; ++i) {

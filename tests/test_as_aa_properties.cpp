@@ -1,0 +1,46 @@
+// The full property suite (every check, every stress category) on the AS and AA samplers.
+#include <catch2/catch.hpp>
+
+#include <rectsample/testing/adapters.hpp>
+#include <rectsample/testing/catch2.hpp>
+
+using namespace rectsample;
+using namespace rectsample::testing;
+
+namespace {
+// A float direction resolves ~6e-8 rad: at grazing incidence and for tiny lights at distance
+// the round trip through it cannot be better than that, for any sampler (docs/methods/area.md).
+expectations float_expectations() {
+    expectations e;
+    e.inverse_off_1e3 = 1.0;
+    return e;
+}
+}  // namespace
+
+TEST_CASE("as-progressive passes every property check (double)", "[as][properties]") {
+    require_properties<double>(as_progressive_adapter{});
+}
+TEST_CASE("as-progressive passes every property check (float)", "[as][properties]") {
+    require_properties<float>(as_progressive_adapter{}, float_expectations());
+}
+// The mixture's pdf is piecewise (one piece per cell), which the quadrature of the bias and
+// integral checks refines at every cell edge: fewer such configurations keep the run short.
+static stress_options stratified_options() {
+    stress_options o;
+    o.bias_configs = 12;
+    return o;
+}
+TEST_CASE("stratified as (4x4 mixture) passes every property check (double)", "[as][properties]") {
+    require_properties<double>(as_adapter{}, expectations{}, stratified_options());
+}
+TEST_CASE("stratified as (4x4 mixture) passes every property check (float)", "[as][properties]") {
+    // pdf by direction has to find the cell a float direction hits: within the direction's
+    // rounding of a cell edge it may pick the neighbour, whose density differs
+    expectations e = float_expectations();
+    e.pdf_dir_mismatch = 1e-3;
+    require_properties<float>(as_adapter{}, e, stratified_options());
+}
+TEST_CASE("aa's sampled density (uniform, for MIS) passes every property check", "[aa][properties]") {
+    require_properties<double>(aa_adapter{});
+    require_properties<float>(aa_adapter{}, float_expectations());
+}
