@@ -91,8 +91,10 @@ def cost_model_selection(frame):
     d = frame[["time_s", "n", "method", "scene"]].dropna().copy()
     d["n"] = d["n"].astype(float)
     models = []
-    for k in range(len(COST_TERMS) + 1):
-        for terms in itertools.combinations(COST_TERMS, k):
+    groups = [t for t in COST_TERMS if (d["method"].nunique() > 1 or "method" not in t)
+              and (d["scene"].nunique() > 1 or "scene" not in t)]
+    for k in range(len(groups) + 1):
+        for terms in itertools.combinations(groups, k):
             if "n:C(method):C(scene)" in terms and not ("n:C(method)" in terms and "n:C(scene)" in terms):
                 continue  # keep the hierarchy: no three-way term without both two-way ones
             formula = "time_s ~ " + " + ".join(("n",) + terms)

@@ -14,10 +14,10 @@ HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # examples/s
 REPO = os.path.dirname(os.path.dirname(HERE))
 
 SCALES = {  # --scale presets; every value can be overridden by its own flag
-    "default": dict(width=64, height=64, spp=2, counts=10, repeats=2, ref_factor=16, methods=None, configs=64),
+    "default": dict(width=96, height=96, spp=1, counts=10, repeats=2, ref_factor=16, methods=None, configs=64),
     "memo": dict(width=1000, height=1000, spp=4, counts=20, repeats=3, ref_factor=16, methods=MEMO_METHODS,
                  configs=256),
-    "tiny": dict(width=24, height=24, spp=2, counts=4, repeats=1, ref_factor=4, methods=None, configs=8),
+    "tiny": dict(width=24, height=24, spp=1, counts=4, repeats=1, ref_factor=4, methods=None, configs=8),
 }
 
 
@@ -40,7 +40,7 @@ def build_parser():
                     "scenes x repeats, then the analysis (convergence, cost, Lemma 4.1, n-hat) and a report. "
                     "`rectsample-study report CSV... --out DIR` analyses existing (e.g. merged shard) CSVs.")
     p.add_argument("--scale", choices=sorted(SCALES), default="default",
-                   help="presets: default (~10 min on 2 cores: 64x64, 2 spp, 10 counts, 2 repeats), memo (the memo's "
+                   help="presets: default (~10 min on 2 cores: 96x96, 1 spp, 10 counts, 2 repeats), memo (the memo's "
                         "full scale: 1000x1000, 4 spp, 20 counts, 3 repeats, all memo methods: hours), tiny (tests)")
     p.add_argument("--analytic", action="store_true",
                    help="no rendering: stress-bank configurations with exact irradiance (rectsample-study-analytic)")
@@ -54,7 +54,7 @@ def build_parser():
     p.add_argument("--seed", type=int, default=1, help="base seed; repeat r renders with seed + r")
     p.add_argument("--width", type=int)
     p.add_argument("--height", type=int)
-    p.add_argument("--spp", type=int, help="camera samples per pixel (>= 2: the reference's noise estimate needs it)")
+    p.add_argument("--spp", type=int, help="camera samples per pixel")
     p.add_argument("--threads", type=int, default=2, help="renderer threads (default 2)")
     p.add_argument("--ref-method", default="area", help="unbiased method of the references (default area)")
     p.add_argument("--ref-factor", type=int, help="reference light samples = factor x largest count (default 16)")
@@ -98,8 +98,6 @@ def resolve(args):
         cfg.counts = light_sample_counts(args.num_counts or sc["counts"])
     if cfg.repeats < 1 or cfg.width < 1 or cfg.height < 1 or cfg.spp < 1 or cfg.configs < 1:
         raise StudyError("repeats, width, height, spp and configs must be positive")
-    if not cfg.analytic and cfg.spp < 2:
-        raise StudyError("--spp must be >= 2 (the reference's noise is estimated from the spread of its spp samples)")
     cfg.threads, cfg.seed, cfg.ref_method = args.threads, args.seed, args.ref_method
     cfg.ref_n = cfg.ref_factor * max(cfg.counts)
     r = math.isqrt(cfg.ref_n)
@@ -234,8 +232,8 @@ def reference_note(df, res):
     dmin = r.groupby("scene")["D"].min()
     lines = [f"One reference per scene and seed, common to every method: `{r['ref_method'].iloc[0]}` with "
              f"{int(r['ref_n'].iloc[0])} light samples per point, same size, spp and seed (hence the same hit "
-             "points) as the renders. Its noise, as the expected contribution to D (mean over pixels of the "
-             "squared per-pixel standard errors, an upper bound), against the smallest D measured:", "",
+             "points) as the renders. Its noise, as its expected contribution to D (bounded from a check render at a "
+             "quarter of its samples, assuming a rate >= 1), against the smallest D measured:", "",
              "| scene | reference noise D | smallest D | ratio |", "|---|---|---|---|"]
     for s in noise.index:
         lines.append(f"| {s} | {noise[s]:.3g} | {dmin[s]:.3g} | {noise[s] / dmin[s]:.3f} |")

@@ -3,6 +3,7 @@ import csv
 import hashlib
 import io
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -139,10 +140,12 @@ class References:
     renderer draws it from the seed), i.e. the same hit points: the reference converges to the
     exact direct light of the very image each render estimates, and D -> 0 as n grows.
     The cache key is a hash of everything that determines the image: the renderer binary's and
-    the scene file's contents, method, light samples, spp, size, seed. Its noise is estimated
-    from the renderer's per-pixel standard error (--stderr-out): noise_D = mean over pixels of
-    sum_c se_c^2, the expected contribution of the reference's own error to a render's D (an
-    upper bound: the spread of the spp camera samples also includes the pixel footprint).
+    the scene file's contents, method, light samples, spp, size, seed.
+    Its noise: a check image with the same method at q = ref_n / 4 samples gives
+    D_check = D(q) + D(ref_n) (independent errors); with a rate b >= 1, D(ref_n) <= D(q) q / ref_n,
+    so noise_D = D_check q / (ref_n + q) bounds the reference's own contribution to every D.
+    (The renderer's --stderr-out is not used: the spread of the spp camera samples of a pixel
+    includes its footprint, which is common to the reference and the renders.)
     """
 
     def __init__(self, renderer, cache_dir, method, ref_n, spp, width, height, threads):
@@ -170,13 +173,17 @@ class References:
         stem = os.path.join(self.cache_dir, f"ref-{os.path.splitext(os.path.basename(scene))[0]}-{k}")
         if not (os.path.exists(stem + ".npy") and os.path.exists(stem + ".info.json")):
             with tempfile.TemporaryDirectory(prefix="ref-", dir=self.cache_dir) as d:
-                exr, err = os.path.join(d, "ref.exr"), os.path.join(d, "ref-err.exr")
+                exr, chk = os.path.join(d, "ref.exr"), os.path.join(d, "check.exr")
                 side = run_render(self.renderer, scene, exr, self.method, self.ref_n, self.spp, self.width,
-                                  self.height, seed, self.threads, stderr_out=err)
-                img, se = read_exr(exr), read_exr(err)
+                                  self.height, seed, self.threads)
+                img = read_exr(exr)
+                # its noise: the same method at a quarter of the samples, against it
+                q = max(1, (math.isqrt(self.ref_n) // 2) ** 2)
+                run_render(self.renderer, scene, chk, self.method, q, self.spp, self.width, self.height, seed,
+                           self.threads)
+                d_check = image_errors(read_exr(chk), img)["D"]
                 info = dict(desc, key=k, scene=scene, render_s=side.get("timings_s", {}).get("render"),
-                            noise_D=float((se ** 2).sum(axis=2).mean()),
-                            noise_l2=float(np.sqrt((se ** 2).sum(axis=2)).mean()),
+                            check_light_samples=q, check_D=d_check, noise_D=d_check * q / (self.ref_n + q),
                             mean_radiance=float(img.mean()))
                 np.save(stem + ".tmp.npy", img)
                 os.replace(stem + ".tmp.npy", stem + ".npy")
