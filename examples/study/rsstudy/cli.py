@@ -14,7 +14,7 @@ HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # examples/s
 REPO = os.path.dirname(os.path.dirname(HERE))
 
 SCALES = {  # --scale presets; every value can be overridden by its own flag
-    "default": dict(width=96, height=96, spp=1, counts=10, repeats=2, ref_factor=16, methods=None, configs=64),
+    "default": dict(width=96, height=96, spp=1, counts=10, repeats=1, ref_factor=16, methods=None, configs=64),
     "memo": dict(width=1000, height=1000, spp=4, counts=20, repeats=3, ref_factor=16, methods=MEMO_METHODS,
                  configs=256),
     "tiny": dict(width=24, height=24, spp=1, counts=4, repeats=1, ref_factor=4, methods=None, configs=8),
@@ -40,7 +40,7 @@ def build_parser():
                     "scenes x repeats, then the analysis (convergence, cost, Lemma 4.1, n-hat) and a report. "
                     "`rectsample-study report CSV... --out DIR` analyses existing (e.g. merged shard) CSVs.")
     p.add_argument("--scale", choices=sorted(SCALES), default="default",
-                   help="presets: default (~10 min on 2 cores: 96x96, 1 spp, 10 counts, 2 repeats), memo (the memo's "
+                   help="presets: default (~10 min on 2 cores: 96x96, 1 spp, 10 counts, 1 repeat), memo (the memo's "
                         "full scale: 1000x1000, 4 spp, 20 counts, 3 repeats, all memo methods: hours), tiny (tests)")
     p.add_argument("--analytic", action="store_true",
                    help="no rendering: stress-bank configurations with exact irradiance (rectsample-study-analytic)")

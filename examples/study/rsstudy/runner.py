@@ -19,6 +19,10 @@ from .common import StudyError
 def read_exr(path, oiiotool="oiiotool"):
     """Linear RGB float image (H, W, 3) from an EXR, through oiiotool -> FITS (no Python EXR module
     is packaged in Debian 12; FITS is a trivial float container that OpenImageIO writes)."""
+    with open(path, "rb") as f:
+        if f.read(9) == b"SIMPLE  =":  # already FITS (the tests' stand-in renderer writes it)
+            f.seek(0)
+            return parse_fits(f.read())
     exe = shutil.which(oiiotool)
     if exe is None:
         raise StudyError("oiiotool not found (Debian package openimageio-tools): needed to read the EXRs")

@@ -32,15 +32,14 @@ def main(a):
     truth = np.stack([0.5 + 0.3 * np.sin(xx / 5.0 + seed), 0.4 + 0.2 * np.cos(yy / 7.0), 0.3 + 0.0 * xx], axis=2)
     scale = 1.0 + (zlib.crc32(scene.encode()) % 5) / 10.0
     img = truth + rng.normal(0, np.sqrt(scale * am * n ** -bm / 3), truth.shape)
-    with tempfile.TemporaryDirectory() as d:
-        fits = os.path.join(d, "x.fits")
+    if True:  # FITS bytes under the .exr name: read_exr recognises them (no oiiotool round trip)
+        fits = out
         data = img.astype(">f4").tobytes()
         cards = ["SIMPLE  =                    T", "BITPIX  =                  -32", "NAXIS   =                    3",
                  "NAXIS1  =                    3", f"NAXIS2  = {w:20d}", f"NAXIS3  = {h:20d}", "END"]
         hdr = "".join(c.ljust(80) for c in cards).ljust(2880).encode()
         with open(fits, "wb") as f:
             f.write(hdr + data + b"\0" * ((-len(data)) % 2880))
-        subprocess.run(["oiiotool", fits, "-o", out], check=True)
     t = cm * n * w * h / 576 + 0.01 * scale
     with open(os.path.splitext(out)[0] + ".json", "w") as f:
         json.dump({"method": m, "light_samples": n, "timings_s": {"render": t, "light_sampling": t / 2, "total": t + 0.01},

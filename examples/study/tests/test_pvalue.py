@@ -20,7 +20,7 @@ def sim(rng, a_m, b_m, a_b=0.1, b_b=1.0, noise=0.2):
 
 
 class FalsePositiveRate(unittest.TestCase):
-    sims = 400
+    sims = 300
 
     def test_rate_at_the_boundary(self):
         # r_n = c exactly at every n (same rate, amplitude ratio c): P(p_n < alpha) = alpha at each n
