@@ -1,0 +1,431 @@
+// rectsample/sr.hpp - spherical rectangles: exact, invertible solid-angle sampling of a rectangle.
+//
+// Urena, Fajardo & King, "An area-preserving parametrization for spherical rectangles",
+// CGF 32(4) 2013 (EGSR): u in [0,1)^2 -> direction, uniform in solid angle over the
+// rectangle seen from p; with the two numerical fixes of Pekelis & Hery, Pixar Tech Memo
+// 14-01 (2014), secs. 3.3 and 3.4, each reporting the exact density of its own map.
+//
+// The map is Urena's, evaluated in a cancellation-free form (docs/methods/sr.md):
+// in the light's frame (foot-relative extents [x0,x1] x [y0,y1], height h), the first
+// component splits the solid angle at a line x = const. With e0 and e1 the solid angles of
+// the strips of the light's plane beyond its left and right edges and B = beta1 - beta0
+// (beta_j = atan(y_j / h)), the strips (-inf, x] and [x, inf) subtend
+//     theta_- = e0 + u Omega,   theta_+ = e1 + (1 - u) Omega,   theta_- + theta_+ = 2 B,
+// and Urena's eqs. (6)-(8) become
+//     x = h sin((theta_- - theta_+)/2) / (2 sqrt(S_+ S_- K_+ K_-)),
+// S_+- = sin(theta_+-/2), K_+- = cos(beta1 - theta_+-/2): half angles only, each computed
+// from the side where it is small, from one sincos of u Omega / 2 per sample. The second
+// component (Urena eq. 10: sin of the elevation uniform) is evaluated through 1 + h_v and
+// 1 - h_v, both sums of positive terms.
+#pragma once
+
+#include "area.hpp"
+#include "detail/fast_trig.hpp"
+
+#include <cstddef>
+
+namespace rectsample {
+
+/// Thresholds of the memo's two fixes (values in the light's own geometry; see docs/methods/sr.md).
+struct sr_params {
+    bool fixes = true;          ///< false: "sr-nofix", the textbook Urena map with neither fix (memo's "Mdist 4")
+    double small_angle = 1e-8;  ///< sec. 3.3: Omega below this -> first component is the identity (x uniform)
+    double taylor = 1e-3;       ///< sec. 3.4: half-diagonal / distance below this -> area sampling, pdf d^2/(cos th' A)
+
+    /// Thresholds measured for the precision S (float, double, long double).
+    template <class S>
+    static sr_params defaults() {
+        sr_params p;
+        if (std::is_same<S, float>::value) {
+            p.small_angle = 1e-8;
+            p.taylor = 2e-3;
+        } else if (std::is_same<S, double>::value) {
+            p.small_angle = 1e-17;
+            p.taylor = 1e-6;
+        } else {
+            p.small_angle = 1e-20;
+            p.taylor = 1e-8;
+        }
+        return p;
+    }
+    /// Both fixes off: Urena's textbook map, for showing what the fixes do.
+    static sr_params nofix() {
+        sr_params p;
+        p.fixes = false;
+        p.small_angle = 0;
+        p.taylor = 0;
+        return p;
+    }
+};
+
+namespace detail {
+template <class T> sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
+    return {a.s * b.c + a.c * b.s, a.c * b.c - a.s * b.s};
+}
+template <class T> sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
+    return {a.s * b.c - a.c * b.s, a.c * b.c + a.s * b.s};
+}
+template <class T> sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
+    return {select<T>(m, a.s, b.s), select<T>(m, a.c, b.c)};
+}
+/// Half the solid angle of a spherical triangle with triple product `triple` (>= 0) and
+/// VOS denominator `den`, as (sin, cos): Van Oosterom & Strackee 1983, eq. 8.
+template <class T> sin_cos<T> half_angle(const T& triple, const T& den) {
+    const T r = sqrt(triple * triple + den * den);
+    const T inv = lit<T>(1) / select<T>(r > lit<T>(0), r, lit<T>(1));
+    return {triple * inv, den * inv};
+}
+/// |a||b| + a.b without cancellation: |a x b|^2 / (|a||b| - a.b) when a.b < 0.
+template <class T> T norm_plus_dot(const T& nn, const T& d, const T& cross2) {
+    return select<T>(d >= lit<T>(0), nn + d, cross2 / vmax(nn - d, lit<T>(std::numeric_limits<scalar_t<T>>::min())));
+}
+/// VOS denominator of the triangle (corner_a, corner_b, +-e_x) for the strip beyond a light
+/// edge: X is the signed distance of the edge from the foot, away from the light (-x0 or x1),
+/// ra, rb the distances to its two corners, Ds = X^2 + h^2, bb = B0^2 B1^2, hyy = h^2 + y0 y1.
+template <class T> T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
+                              const T& bb, const T& y0y1) {
+    const T pos = norm_plus_dot(ra * rb, Ds + y0y1, ly * ly * Ds) + X * (ra + rb);
+    const T neg = bb / ((ra - X) * (rb - X)) + hyy;  // (ra - |X|)(rb - |X|) + h^2 + y0 y1, X < 0
+    return select<T>(X >= lit<T>(0), pos, neg);
+}
+/// 1 + h_v and 1 - h_v (times r0 r1) for the second component at abscissa with D^2 = Ds:
+/// Urena eq. (9)-(10) rewritten as sums of positive terms. y0 + y1 >= 0 (the caller mirrors).
+template <class T>
+struct elevation {
+    T P0, Q1, DR;  ///< (1 + h0) r0 r1, (1 - h1) r0 r1, (h1 - h0) r0 r1
+    T r0, r1;
+};
+template <class T> elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
+    elevation<T> e;
+    e.r0 = sqrt(Ds + y0 * y0);
+    e.r1 = sqrt(Ds + y1 * y1);
+    const mask_t<T> pos0 = y0 >= lit<T>(0);
+    const T den = select<T>(pos0, y1 * e.r0 + y0 * e.r1, e.r0 - y0);
+    const T r1y = e.r1 + y1;
+    const T inv = lit<T>(1) / (den * r1y);
+    const T inv_den = r1y * inv, inv_r1y = den * inv;
+    e.P0 = select<T>(pos0, (e.r0 + y0) * e.r1, Ds * e.r1 * inv_den);
+    e.DR = select<T>(pos0, Ds * ly * (y1 + y0) * inv_den, y1 * e.r0 - y0 * e.r1);
+    e.Q1 = Ds * e.r0 * inv_r1y;
+    return e;
+}
+/// h(ya) - h(yb) = ya/ra - yb/rb without cancellation, given dy = ya - yb >= 0 (Ds = D^2).
+template <class T> T elevation_diff(const T& ya, const T& ra, const T& yb, const T& rb, const T& dy, const T& Ds) {
+    const mask_t<T> same = ya * yb > lit<T>(0);
+    const T den = ya * rb + yb * ra;
+    const T same_v = Ds * dy * (ya + yb) / (select<T>(same, den, lit<T>(1)) * ra * rb);
+    return select<T>(same, same_v, ya / ra - yb / rb);
+}
+/// Solid angle of the rectangle [xa, xb] x [y0, y1] at height h with corner distances
+/// r_a0, r_a1, r_b0, r_b1 (merged Van Oosterom-Strackee, valid while it is below pi).
+template <class T> sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
+                                              const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
+    const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
+    const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
+    const T D1 = ra0 * rb0 * rb1 + d_a0b0 * rb1 + d_a0b1 * rb0 + d_b0b1 * ra0;
+    const T D2 = ra0 * rb1 * ra1 + d_a0b1 * ra1 + d_a0a1 * rb1 + d_b1a1 * ra0;
+    return half_angle(N * (D1 + D2), D1 * D2 - N * N);
+}
+}  // namespace detail
+
+template <class T>
+class sr_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+
+    /// Per-shading-point setup: frame, corner distances, Omega and the half angles e0/2, e1/2, B.
+    sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
+        : v_(light, p), fixes_(prm.fixes) {
+        const T zero = lit<T>(0), one = lit<T>(1);
+        valid_ = v_.f.valid;
+        // harmless values in invalid lanes so that nothing below produces NaN
+        const T hf = select<T>(valid_, v_.f.h, one);
+        const T xa = select<T>(valid_, v_.f.x0, zero), xb = select<T>(valid_, v_.f.x1, one);
+        const T ya = select<T>(valid_, v_.f.y0, zero), yb = select<T>(valid_, v_.f.y1, one);
+        lxo_ = select<T>(valid_, v_.lx, one);
+        lyo_ = select<T>(valid_, v_.ly, one);
+        if (!fixes_) {
+            h_ = hf; x0_ = xa; x1_ = xb; lx_ = lxo_; ly_ = lyo_;
+            textbook_setup();
+            return;
+        }
+        // work in units of the setup's largest length (the map is scale-invariant): no overflow
+        // of the VOS products (degree 6) for huge or far lights, in float
+        const T xc = (xa + xb) * lit<T>(0.5), yc = (ya + yb) * lit<T>(0.5);
+        const T m = vmax(vmax(vmax(abs(xc), abs(yc)), vmax(hf, lxo_)), lyo_);
+        k_ = one / m;
+        ik_ = m;
+        const T h = hf * k_, x0 = xa * k_, x1 = xb * k_;
+        lx_ = lxo_ * k_;
+        ly_ = lyo_ * k_;
+        flip_ = (ya + yb) < zero;  // mirror y so that y1 >= |y0| (the map is symmetric)
+        y0_ = select<T>(flip_, -yb, ya) * k_;
+        y1_ = select<T>(flip_, -ya, yb) * k_;
+        y0o_ = ya * k_;
+        h_ = h;
+        x0_ = x0;
+        x1_ = x1;
+        h2_ = h * h;
+        // tolerance of the inside test of pdf()/invert(): directions computed from points on the
+        // boundary must count as inside (rounding of the ray/plane hit, in light units)
+        const T eps8 = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon());
+        tol_x_ = eps8 * (abs(xa) + abs(xb) + hf);
+        tol_y_ = eps8 * (abs(ya) + abs(yb) + hf);
+        const T y0 = y0_, y1 = y1_, h2 = h2_;
+        const T D0s = x0 * x0 + h2, D1s = x1 * x1 + h2;
+        r00_ = sqrt(D0s + y0 * y0);
+        r01_ = sqrt(D0s + y1 * y1);
+        r10_ = sqrt(D1s + y0 * y0);
+        r11_ = sqrt(D1s + y1 * y1);
+        const T B0s = h2 + y0 * y0, B1s = h2 + y1 * y1;
+        const T iB = one / sqrt(B0s * B1s);
+        const T B0 = sqrt(B0s), B1 = sqrt(B1s);
+        a0_ = y0 * B1 * iB;
+        c0_ = h * B1 * iB;
+        a1_ = y1 * B0 * iB;
+        c1_ = h * B0 * iB;
+        const T y0y1 = y0 * y1, hyy = h2 + y0y1, bb = B0s * B1s;
+        beta_ = {h * ly_ * iB, hyy * iB};  // (sin, cos) of B = beta1 - beta0
+        const T N = h * ly_;                 // triple product of each edge triangle
+        e0_ = detail::half_angle(N, detail::edge_den(-x0, D0s, r00_, r01_, ly_, hyy, bb, y0y1));
+        e1_ = detail::half_angle(N, detail::edge_den(x1, D1s, r10_, r11_, ly_, hyy, bb, y0y1));
+        // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
+        const detail::sin_cos<T> vos =
+            detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
+        const detail::sin_cos<T> comp =
+            detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_.s, -beta_.c}, e0_), e1_);
+        half_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
+        omega_ = lit<T>(2) * detail::atan2_upper(half_.s, half_.c);
+        // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
+        const T xcs = xc * k_, ycs = yc * k_;
+        const T dc2 = xcs * xcs + ycs * ycs + h2;
+        const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
+        const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
+        taylor_ = valid_ && rad2 < tay * tay * dc2;
+        ident_ = valid_ && !taylor_ && !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle)));
+        inv_omega_ = one / select<T>(omega_ > zero, omega_, one);
+        valid_ = valid_ && (taylor_ || ident_ || (omega_ > zero && isfinite(omega_)));
+    }
+
+    mask valid() const { return valid_; }
+    T solid_angle() const { return select<T>(valid_, fixes_ ? omega_ : textbook_S_, lit<T>(0)); }
+    /// Which regime each lane is in (for tests and the stress tool): sec. 3.4 fallback, sec. 3.3 fix.
+    mask taylor_regime() const { return taylor_; }
+    mask identity_regime() const { return ident_; }
+
+    /// Urena eqs. (6)-(10) (first component in half-angle form, see the file comment), or the
+    /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.
+    light_sample<T> sample(const vec2<T>& u) const {
+        if (!fixes_) return textbook_sample(u);
+        const T one = lit<T>(1), zero = lit<T>(0);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
+        const mask_t<T> sr = valid_ && !taylor_ && !ident_;
+        // first component (scaled units): Urena eqs. (6)-(8), or the identity (memo sec. 3.3/3.4)
+        // (x itself, not x0 + a, feeds the direction: it keeps its precision near the foot)
+        T x = x0_ + u1 * lx_;
+        if (any_of<T>(sr)) x = select<T>(sr, first_component(u1), x);
+        x = clamp(x, x0_, x1_);
+        const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
+        // second component, Urena eqs. (9)-(10); v and 1 - v in the mirrored frame
+        const T Ds = x * x + h2_;
+        const T D = sqrt(Ds);
+        const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
+        const T vlo = select<T>(flip_, one - u2, u2), vhi = select<T>(flip_, u2, one - u2);
+        const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
+        const T G = sqrt(P * Q), M = D * el.r0 * el.r1;
+        const T inv = one / (G * M);
+        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv;  // h_v D / sqrt(1 - h_v^2)
+        const T y_sr = select<T>(flip_, -ym, ym);
+        const T bt = u2 * ly_;  // sec. 3.4: uniform on the light
+        const T y = select<T>(taylor_, y0o_ + bt, clamp(y_sr, y0o_, y0o_ + ly_));
+        const T b = clamp(select<T>(taylor_, bt, y - y0o_), zero, ly_);
+
+        light_sample<T> r;
+        r.point = v_.s + v_.ux * (a * ik_) + v_.uy * (b * ik_);
+        const T d2 = Ds + y * y;
+        const T inv_d = select<T>(taylor_, one / sqrt(d2), G * G * inv);
+        const T dist = select<T>(taylor_, d2 * inv_d, M * M * inv);
+        r.distance = dist * ik_;
+        r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
+        const T pdf_area = dist * dist * dist / (h_ * lx_ * ly_);  // memo sec. 3.4: d^2 / (cos th' A)
+        const T pdf_id = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);  // sec. 3.3: D^2 / (lx h (h1 - h0))
+        r.pdf = select<T>(taylor_, pdf_area, select<T>(ident_, pdf_id, inv_omega_));
+        r.uv = {a / lx_, b / ly_};
+        r.valid = valid_;
+        return detail::sanitize(r);
+    }
+
+    /// Many samples for this one shading point (stratified use): the setup is shared.
+    void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const {
+        for (std::size_t i = 0; i < n; ++i) out[i] = sample(u[i]);
+    }
+
+    /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
+    T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> hit = v_.hit(wi);
+        const mask_t<T> in = inside(hit);
+        if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
+        T pdf = inv_omega_;
+        if (any_of<T>(in && (taylor_ || ident_))) {
+            const T pa = hit.t * hit.t / (hit.cos_light * lxo_ * lyo_);
+            const T x = x0_ + clamp(hit.a * k_, lit<T>(0), lx_);
+            const T Ds = x * x + h2_;
+            const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
+            const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
+            pdf = select<T>(taylor_, pa, select<T>(ident_, pi, pdf));
+        }
+        return select<T>(in && isfinite(pdf), pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const detail::plane_hit<T> hit = v_.hit(wi);
+        light_inverse<T> r;
+        r.valid = inside(hit);
+        const T zero = lit<T>(0), one = lit<T>(1), top = lit<T>(one_minus_epsilon<T>());
+        if (!fixes_) {
+            r.u = textbook_invert(clamp(hit.a, zero, lx_), clamp(hit.b, zero, ly_));
+        } else {
+            const T a = clamp(hit.a * k_, zero, lx_), b = clamp(hit.b * k_, zero, ly_);
+            const T x = x0_ + a;
+            const T Ds = x * x + h2_;
+            const T yo = y0o_ + b;
+            // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
+            T u1 = a / lx_;
+            const mask_t<T> sr = r.valid && !taylor_ && !ident_;
+            const T rx0 = sqrt(Ds + y0_ * y0_), rx1 = sqrt(Ds + y1_ * y1_);
+            if (any_of<T>(sr)) {
+                const T al = a, ar = lx_ - a;
+                const detail::sin_cos<T> L =
+                    detail::rect_half_angle(x0_, x, y0_, y1_, h2_, r00_, r01_, rx0, rx1, h_ * al * ly_);
+                const detail::sin_cos<T> R =
+                    detail::rect_half_angle(x, x1_, y0_, y1_, h2_, rx0, rx1, r10_, r11_, h_ * ar * ly_);
+                const mask_t<T> left = al <= ar;
+                const T w = lit<T>(2) * detail::atan2_upper(select<T>(left, L.s, R.s), select<T>(left, L.c, R.c));
+                u1 = select<T>(sr, select<T>(left, w * inv_omega_, one - w * inv_omega_), u1);
+            }
+            // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
+            const T y = select<T>(flip_, -yo, yo);
+            const T bm = select<T>(flip_, ly_ - b, b);  // y - y0 in the mirrored frame
+            const T ry = sqrt(Ds + y * y);
+            const T lo = detail::elevation_diff(y, ry, y0_, rx0, bm, Ds);
+            const T hi = detail::elevation_diff(y1_, rx1, y, ry, ly_ - bm, Ds);
+            const T lo_o = select<T>(flip_, hi, lo), hi_o = select<T>(flip_, lo, hi);
+            const T tot = lo_o + hi_o;
+            const T itot = one / select<T>(tot > zero, tot, one);
+            T u2 = select<T>(lo_o <= hi_o, lo_o * itot, one - hi_o * itot);
+            u2 = select<T>(taylor_, b / ly_, u2);
+            r.u = {u1, u2};
+        }
+        r.u = {clamp(r.u.x, zero, top), clamp(r.u.y, zero, top)};
+        r.u = select(r.valid, r.u, vec2<T>{zero, zero});
+        return r;
+    }
+
+private:
+    /// The hit is on the light up to the rounding of the hit itself, so that directions sampled on
+    /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit
+    /// amplifies by 1/cos(theta') = t/h (glancing directions).
+    mask_t<T> inside(const detail::plane_hit<T>& hit) const {
+        const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t / v_.f.h;
+        const T tx = tol_x_ + amp * abs(hit.a + v_.f.x0), ty = tol_y_ + amp * abs(hit.b + v_.f.y0);
+        return valid_ && v_.f.valid && hit.cos_light > lit<T>(0) && isfinite(hit.t) && hit.a >= -tx &&
+               hit.a <= lxo_ + tx && hit.b >= -ty && hit.b <= lyo_ + ty;
+    }
+
+    /// x(u): the abscissa where the strip [x0, x] subtends u Omega (half-angle form of Urena eqs. 6-8).
+    T first_component(const T& u1) const {
+        using sc = detail::sin_cos<T>;
+        const T half = lit<T>(0.5), zero = lit<T>(0), one = lit<T>(1);
+        const mask_t<T> lo = u1 < half;
+        const sc w = detail::sincos_quadrant(select<T>(lo, u1, one - u1) * (omega_ * half));
+        const sc o = detail::sc_sub(half_, w);      // Omega/2 minus the directly computed part
+        const sc L = detail::sc_select(lo, w, o);   // u Omega / 2
+        const sc R = detail::sc_select(lo, o, w);   // (1 - u) Omega / 2
+        const sc tm = detail::sc_add(e0_, L);       // theta_- / 2
+        const sc tp = detail::sc_add(e1_, R);       // theta_+ / 2
+        // sin(theta/2) past pi/2 from its complement: sin(B - theta_other/2)
+        const T Sm = select<T>(tm.c < zero, beta_.s * tp.c - beta_.c * tp.s, tm.s);
+        const T Sp = select<T>(tp.c < zero, beta_.s * tm.c - beta_.c * tm.s, tp.s);
+        // K = cos(beta1 - theta/2) = cos(beta0 + theta_other/2), whichever is a sum of positive terms
+        const T Kp = select<T>(tp.c >= zero, c1_ * tp.c + a1_ * Sp, c0_ * tm.c - a0_ * Sm);
+        const T Km = select<T>(tm.c >= zero, c1_ * tm.c + a1_ * Sm, c0_ * tp.c - a0_ * Sp);
+        const T num = Sm * tp.c - tm.c * Sp;  // sin(tau), tau = (theta_- - theta_+)/2
+        const T W2 = lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero);
+        const T W = sqrt(W2);
+        return clamp(h_ * num / select<T>(W > zero, W, one), x0_, x1_);
+    }
+
+    // ---- sr-nofix: the textbook map (Urena et al. 2013, Algorithm 1), no fixes ----
+    void textbook_setup() {
+        const T z0 = -h_, y0 = v_.f.y0, y1 = v_.f.y1, x0 = x0_, x1 = x1_;
+        const T z2 = z0 * z0;
+        const vec3<T> n0 = vec3<T>{lit<T>(0), z0, -y0} / sqrt(z2 + y0 * y0);
+        const vec3<T> n1 = vec3<T>{-z0, lit<T>(0), x1} / sqrt(z2 + x1 * x1);
+        const vec3<T> n2 = vec3<T>{lit<T>(0), -z0, y1} / sqrt(z2 + y1 * y1);
+        const vec3<T> n3 = vec3<T>{z0, lit<T>(0), -x0} / sqrt(z2 + x0 * x0);
+        using std::acos;
+        const T g0 = acos(clamp(-dot(n0, n1), lit<T>(-1), lit<T>(1))), g1 = acos(clamp(-dot(n1, n2), lit<T>(-1), lit<T>(1)));
+        const T g2 = acos(clamp(-dot(n2, n3), lit<T>(-1), lit<T>(1))), g3 = acos(clamp(-dot(n3, n0), lit<T>(-1), lit<T>(1)));
+        tb_b0_ = n0.z;
+        tb_b1_ = n2.z;
+        tb_n0_ = n0;
+        tb_n2_ = n2;
+        tb_k_ = lit<T>(2 * 3.14159265358979323846L) - g2 - g3;
+        textbook_S_ = g0 + g1 - tb_k_;
+        taylor_ = mask_t<T>(false);
+        ident_ = mask_t<T>(false);
+        valid_ = valid_ && textbook_S_ > lit<T>(0);
+        inv_area_ = lit<T>(1) / (lx_ * ly_);
+    }
+    light_sample<T> textbook_sample(const vec2<T>& u) const {
+        const T z0 = -h_, y0 = v_.f.y0, y1 = v_.f.y1;
+        const T au = u.x * textbook_S_ + tb_k_;
+        const T fu = (cos(au) * tb_b0_ - tb_b1_) / sin(au);
+        T cu = lit<T>(1) / sqrt(fu * fu + tb_b0_ * tb_b0_);
+        cu = select<T>(fu > lit<T>(0), cu, -cu);
+        cu = clamp(cu, lit<T>(-1), lit<T>(1));
+        T xu = -(cu * z0) / sqrt(lit<T>(1) - cu * cu);
+        xu = clamp(xu, x0_, x1_);
+        const T d = sqrt(xu * xu + z0 * z0);
+        const T h0 = y0 / sqrt(d * d + y0 * y0), h1 = y1 / sqrt(d * d + y1 * y1);
+        const T hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
+        const T eps = lit<T>(std::numeric_limits<scalar_t<T>>::epsilon());
+        const T yv = select<T>(hv2 < lit<T>(1) - eps, hv * d / sqrt(lit<T>(1) - hv2), y1);
+        light_sample<T> r;
+        const T a = xu - x0_, b = yv - y0;
+        v_.geometry(a, b, xu, yv, r.point, r.wi, r.distance);
+        r.pdf = lit<T>(1) / textbook_S_;
+        r.uv = {a / lx_, b / ly_};
+        r.valid = valid_;
+        return detail::sanitize(r);
+    }
+    vec2<T> textbook_invert(const T& a, const T& b) const {
+        using std::acos;
+        const T z0 = -h_, xu = x0_ + a, yv = v_.f.y0 + b;
+        const vec3<T> m = vec3<T>{-z0, lit<T>(0), xu} / sqrt(z0 * z0 + xu * xu);
+        const T au = acos(clamp(-dot(tb_n0_, m), lit<T>(-1), lit<T>(1))) + acos(clamp(-dot(m, tb_n2_), lit<T>(-1), lit<T>(1)));
+        const T u1 = (au - tb_k_) / textbook_S_;  // au = u S + k: the angles at the moving edge
+        const T d = sqrt(xu * xu + z0 * z0);
+        const T y0 = v_.f.y0, y1 = v_.f.y1;
+        const T h0 = y0 / sqrt(d * d + y0 * y0), h1 = y1 / sqrt(d * d + y1 * y1), hv = yv / sqrt(d * d + yv * yv);
+        return {u1, (hv - h0) / (h1 - h0)};
+    }
+
+    detail::rect_view<T> v_;
+    bool fixes_;
+    mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
+    T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
+    T r00_{}, r01_{}, r10_{}, r11_{};
+    T a0_{}, c0_{}, a1_{}, c1_{};
+    detail::sin_cos<T> beta_{}, e0_{}, e1_{}, half_{};
+    T omega_{}, inv_omega_{}, inv_area_{};
+    T k_{}, ik_{}, lxo_{}, lyo_{}, y0o_{}, tol_x_{}, tol_y_{};
+    // textbook (sr-nofix)
+    T textbook_S_{}, tb_k_{}, tb_b0_{}, tb_b1_{};
+    vec3<T> tb_n0_{}, tb_n2_{};
+};
+
+}  // namespace rectsample
