@@ -24,6 +24,12 @@
 
 #include <cstddef>
 
+#if defined(__GNUC__) || defined(__clang__)
+#define RECTSAMPLE_SR_INLINE inline __attribute__((always_inline))
+#else
+#define RECTSAMPLE_SR_INLINE inline
+#endif
+
 namespace rectsample {
 
 /// Thresholds of the memo's two fixes (values in the light's own geometry; see docs/methods/sr.md).
@@ -71,7 +77,7 @@ template <class T> sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a,
 /// Half the solid angle of a spherical triangle with triple product `triple` (>= 0) and
 /// VOS denominator `den`, as (sin, cos): Van Oosterom & Strackee 1983, eq. 8.
 template <class T> sin_cos<T> half_angle(const T& triple, const T& den) {
-    const T r = sqrt(triple * triple + den * den);
+    const T r = root(triple * triple + den * den);
     const T inv = lit<T>(1) / select<T>(r > lit<T>(0), r, lit<T>(1));
     return {triple * inv, den * inv};
 }
@@ -97,8 +103,8 @@ struct elevation {
 };
 template <class T> elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
     elevation<T> e;
-    e.r0 = sqrt(Ds + y0 * y0);
-    e.r1 = sqrt(Ds + y1 * y1);
+    e.r0 = root(Ds + y0 * y0);
+    e.r1 = root(Ds + y1 * y1);
     const mask_t<T> pos0 = y0 >= lit<T>(0);
     const T den = select<T>(pos0, y1 * e.r0 + y0 * e.r1, e.r0 - y0);
     const T r1y = e.r1 + y1;
@@ -117,14 +123,15 @@ template <class T> T elevation_diff(const T& ya, const T& ra, const T& yb, const
     return select<T>(same, same_v, ya / ra - yb / rb);
 }
 /// Solid angle of the rectangle [xa, xb] x [y0, y1] at height h with corner distances
-/// r_a0, r_a1, r_b0, r_b1 (merged Van Oosterom-Strackee, valid while it is below pi).
+/// r_a0, r_a1, r_b0, r_b1: merged Van Oosterom-Strackee, (sin, cos) of Omega/2 up to a common
+/// positive factor (accurate while Omega/2 <= pi/2; the angle itself is accurate up to 2 pi).
 template <class T> sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
                                               const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
     const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
     const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
     const T D1 = ra0 * rb0 * rb1 + d_a0b0 * rb1 + d_a0b1 * rb0 + d_b0b1 * ra0;
     const T D2 = ra0 * rb1 * ra1 + d_a0b1 * ra1 + d_a0a1 * rb1 + d_b1a1 * ra0;
-    return half_angle(N * (D1 + D2), D1 * D2 - N * N);
+    return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
 }
 }  // namespace detail
 
@@ -135,7 +142,7 @@ public:
     using mask = mask_t<T>;
 
     /// Per-shading-point setup: frame, corner distances, Omega and the half angles e0/2, e1/2, B.
-    sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
+    RECTSAMPLE_SR_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
         : v_(light, p), fixes_(prm.fixes) {
         const T zero = lit<T>(0), one = lit<T>(1);
         valid_ = v_.f.valid;
@@ -174,13 +181,13 @@ public:
         tol_y_ = eps8 * (abs(ya) + abs(yb) + hf);
         const T y0 = y0_, y1 = y1_, h2 = h2_;
         const T D0s = x0 * x0 + h2, D1s = x1 * x1 + h2;
-        r00_ = sqrt(D0s + y0 * y0);
-        r01_ = sqrt(D0s + y1 * y1);
-        r10_ = sqrt(D1s + y0 * y0);
-        r11_ = sqrt(D1s + y1 * y1);
+        r00_ = detail::root(D0s + y0 * y0);
+        r01_ = detail::root(D0s + y1 * y1);
+        r10_ = detail::root(D1s + y0 * y0);
+        r11_ = detail::root(D1s + y1 * y1);
         const T B0s = h2 + y0 * y0, B1s = h2 + y1 * y1;
-        const T iB = one / sqrt(B0s * B1s);
-        const T B0 = sqrt(B0s), B1 = sqrt(B1s);
+        const T iB = one / detail::root(B0s * B1s);
+        const T B0 = detail::root(B0s), B1 = detail::root(B1s);
         a0_ = y0 * B1 * iB;
         c0_ = h * B1 * iB;
         a1_ = y1 * B0 * iB;
@@ -191,12 +198,13 @@ public:
         e0_ = detail::half_angle(N, detail::edge_den(-x0, D0s, r00_, r01_, ly_, hyy, bb, y0y1));
         e1_ = detail::half_angle(N, detail::edge_den(x1, D1s, r10_, r11_, ly_, hyy, bb, y0y1));
         // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
-        const detail::sin_cos<T> vos =
+        const detail::sin_cos<T> vos_raw =
             detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
+        omega_ = lit<T>(2) * detail::atan2_upper(abs(vos_raw.s), vos_raw.c);
+        const detail::sin_cos<T> vos = detail::half_angle(vos_raw.s, vos_raw.c);
         const detail::sin_cos<T> comp =
             detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_.s, -beta_.c}, e0_), e1_);
         half_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
-        omega_ = lit<T>(2) * detail::atan2_upper(half_.s, half_.c);
         // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
         const T xcs = xc * k_, ycs = yc * k_;
         const T dc2 = xcs * xcs + ycs * ycs + h2;
@@ -209,6 +217,8 @@ public:
     }
 
     mask valid() const { return valid_; }
+    /// The light seen from p (frame shared with the other samplers; used by sr_cosine.hpp).
+    const detail::rect_view<T>& view() const { return v_; }
     T solid_angle() const { return select<T>(valid_, fixes_ ? omega_ : textbook_S_, lit<T>(0)); }
     /// Which regime each lane is in (for tests and the stress tool): sec. 3.4 fallback, sec. 3.3 fix.
     mask taylor_regime() const { return taylor_; }
@@ -230,13 +240,13 @@ public:
         const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
         // second component, Urena eqs. (9)-(10); v and 1 - v in the mirrored frame
         const T Ds = x * x + h2_;
-        const T D = sqrt(Ds);
+        const T D = detail::root(Ds);
         const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
         const T vlo = select<T>(flip_, one - u2, u2), vhi = select<T>(flip_, u2, one - u2);
         const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
-        const T G = sqrt(P * Q), M = D * el.r0 * el.r1;
+        const T G = detail::root(P * Q), M = D * el.r0 * el.r1;
         const T inv = one / (G * M);
-        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv;  // h_v D / sqrt(1 - h_v^2)
+        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv;  // h_v D / detail::root(1 - h_v^2)
         const T y_sr = select<T>(flip_, -ym, ym);
         const T bt = u2 * ly_;  // sec. 3.4: uniform on the light
         const T y = select<T>(taylor_, y0o_ + bt, clamp(y_sr, y0o_, y0o_ + ly_));
@@ -244,14 +254,18 @@ public:
 
         light_sample<T> r;
         r.point = v_.s + v_.ux * (a * ik_) + v_.uy * (b * ik_);
-        const T d2 = Ds + y * y;
-        const T inv_d = select<T>(taylor_, one / sqrt(d2), G * G * inv);
-        const T dist = select<T>(taylor_, d2 * inv_d, M * M * inv);
+        T inv_d = G * G * inv, dist = M * M * inv;
+        r.pdf = inv_omega_;
+        if (any_of<T>(ident_))  // sec. 3.3: D^2 / (lx h (h1 - h0)), the density of x uniform, h_v uniform
+            r.pdf = select<T>(ident_, Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR), r.pdf);
+        if (any_of<T>(taylor_)) {  // sec. 3.4: uniform on the light, d^2 / (cos th' A) = d^3 / (h A)
+            const T d2 = Ds + y * y, id = one / detail::root(d2);
+            inv_d = select<T>(taylor_, id, inv_d);
+            dist = select<T>(taylor_, d2 * id, dist);
+            r.pdf = select<T>(taylor_, dist * dist * dist / (h_ * lx_ * ly_), r.pdf);
+        }
         r.distance = dist * ik_;
         r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
-        const T pdf_area = dist * dist * dist / (h_ * lx_ * ly_);  // memo sec. 3.4: d^2 / (cos th' A)
-        const T pdf_id = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);  // sec. 3.3: D^2 / (lx h (h1 - h0))
-        r.pdf = select<T>(taylor_, pdf_area, select<T>(ident_, pdf_id, inv_omega_));
         r.uv = {a / lx_, b / ly_};
         r.valid = valid_;
         return detail::sanitize(r);
@@ -295,7 +309,7 @@ public:
             // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
             T u1 = a / lx_;
             const mask_t<T> sr = r.valid && !taylor_ && !ident_;
-            const T rx0 = sqrt(Ds + y0_ * y0_), rx1 = sqrt(Ds + y1_ * y1_);
+            const T rx0 = detail::root(Ds + y0_ * y0_), rx1 = detail::root(Ds + y1_ * y1_);
             if (any_of<T>(sr)) {
                 const T al = a, ar = lx_ - a;
                 const detail::sin_cos<T> L =
@@ -303,13 +317,13 @@ public:
                 const detail::sin_cos<T> R =
                     detail::rect_half_angle(x, x1_, y0_, y1_, h2_, rx0, rx1, r10_, r11_, h_ * ar * ly_);
                 const mask_t<T> left = al <= ar;
-                const T w = lit<T>(2) * detail::atan2_upper(select<T>(left, L.s, R.s), select<T>(left, L.c, R.c));
+                const T w = lit<T>(2) * detail::atan2_upper(abs(select<T>(left, L.s, R.s)), select<T>(left, L.c, R.c));
                 u1 = select<T>(sr, select<T>(left, w * inv_omega_, one - w * inv_omega_), u1);
             }
             // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
             const T y = select<T>(flip_, -yo, yo);
             const T bm = select<T>(flip_, ly_ - b, b);  // y - y0 in the mirrored frame
-            const T ry = sqrt(Ds + y * y);
+            const T ry = detail::root(Ds + y * y);
             const T lo = detail::elevation_diff(y, ry, y0_, rx0, bm, Ds);
             const T hi = detail::elevation_diff(y1_, rx1, y, ry, ly_ - bm, Ds);
             const T lo_o = select<T>(flip_, hi, lo), hi_o = select<T>(flip_, lo, hi);
@@ -354,7 +368,7 @@ private:
         const T Km = select<T>(tm.c >= zero, c1_ * tm.c + a1_ * Sm, c0_ * tp.c - a0_ * Sp);
         const T num = Sm * tp.c - tm.c * Sp;  // sin(tau), tau = (theta_- - theta_+)/2
         const T W2 = lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero);
-        const T W = sqrt(W2);
+        const T W = detail::root(W2);
         return clamp(h_ * num / select<T>(W > zero, W, one), x0_, x1_);
     }
 

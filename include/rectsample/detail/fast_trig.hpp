@@ -7,7 +7,8 @@
 // (select), fitted here by iteratively reweighted least squares (near-minimax):
 //   sin(w) = w P(w^2), deg 4 in w^2: max relative error 4.3e-9 on [0, pi/2] (fit);
 //   cos(w) = Q(w^2), deg 5: max absolute error 2.2e-10 on [0, pi/2] (fit);
-//   atan(t) = t R(t^2), deg 8: max relative error 1.4e-8 on [0, 1] (fit).
+//   atan(t) = t R(t^2), deg 7: max relative error 8.9e-8 on [0, 1] (fit).
+// All evaluated by Estrin's scheme (short dependency chains; x86-64-v2 has no FMA).
 // Evaluated in float, measured against long double over 1e7 points (scratch/trig_acc.cpp,
 // see docs/methods/sr.md): sin <= 1.5 ulp relative, cos <= 1.3e-7 absolute, atan2 <= 2 ulp
 // relative + 1.2e-7 absolute. Double and long double lanes call the standard library.
@@ -16,6 +17,9 @@
 #include "../value.hpp"
 
 #include <type_traits>
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#endif
 
 namespace rectsample {
 namespace detail {
@@ -28,21 +32,37 @@ struct sin_cos {
 template <class T>
 constexpr bool is_float_lane = std::is_same<scalar_t<T>, float>::value;
 
+/// Square root without the errno side path of std::sqrt (sqrtss/sqrtsd directly): the same
+/// correctly rounded result, and computations whose result is unused can be removed.
+template <class T>
+T root(const T& x) {
+#if defined(__SSE2__) || defined(_M_X64)
+    if constexpr (std::is_same<T, float>::value) {
+        return _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x)));
+    } else if constexpr (std::is_same<T, double>::value) {
+        const __m128d v = _mm_set_sd(x);
+        return _mm_cvtsd_f64(_mm_sqrt_sd(v, v));
+    } else {
+        return sqrt(x);
+    }
+#else
+    return sqrt(x);
+#endif
+}
+
 /// sin and cos of w, w in [0, pi/2] (callers guarantee the range).
 template <class T>
 sin_cos<T> sincos_quadrant(const T& w) {
     if constexpr (is_float_lane<T>) {
-        const T z = w * w;
-        const T ps = lit<T>(2.6052496442951666e-06L);
-        T s = ps * z + lit<T>(-0.0001980908626293841L);
-        s = s * z + lit<T>(0.008333051213133233L);
-        s = s * z + lit<T>(-0.16666657998308756L);
-        s = s * z + lit<T>(0.9999999957369591L);
-        T c = lit<T>(-2.605165790645039e-07L) * z + lit<T>(2.4760170625857932e-05L);
-        c = c * z + lit<T>(-0.0013888361583605454L);
-        c = c * z + lit<T>(0.04166663627269757L);
-        c = c * z + lit<T>(-0.4999999935887492L);
-        c = c * z + lit<T>(0.9999999997808322L);
+        // Estrin's scheme: short dependency chains (x86-64-v2 has no FMA)
+        const T z = w * w, z2 = z * z, z4 = z2 * z2;
+        const T s01 = lit<T>(0.9999999957369591L) + lit<T>(-0.16666657998308756L) * z;
+        const T s23 = lit<T>(0.008333051213133233L) + lit<T>(-0.0001980908626293841L) * z;
+        const T s = s01 + z2 * s23 + z4 * lit<T>(2.6052496442951666e-06L);
+        const T c01 = lit<T>(0.9999999997808322L) + lit<T>(-0.4999999935887492L) * z;
+        const T c23 = lit<T>(0.04166663627269757L) + lit<T>(-0.0013888361583605454L) * z;
+        const T c45 = lit<T>(2.4760170625857932e-05L) + lit<T>(-2.605165790645039e-07L) * z;
+        const T c = (c01 + z2 * c23) + z4 * c45;
         return {s * w, c};
     } else {
         return {sin(w), cos(w)};
@@ -57,15 +77,12 @@ T atan2_upper(const T& s, const T& c) {
         const mask_t<T> steep = as > ac;
         const T num = select<T>(steep, ac, as), den = select<T>(steep, as, ac);
         const T t = num / select<T>(den > lit<T>(0), den, lit<T>(1));
-        const T z = t * t;
-        T r = lit<T>(0.002903794999119004L) * z + lit<T>(-0.016283924985289706L);
-        r = r * z + lit<T>(0.04304076843988982L);
-        r = r * z + lit<T>(-0.07533786667279012L);
-        r = r * z + lit<T>(0.10654725367598868L);
-        r = r * z + lit<T>(-0.14207144834864446L);
-        r = r * z + lit<T>(0.1999305536962204L);
-        r = r * z + lit<T>(-0.33333094010795133L);
-        r = r * z + lit<T>(0.9999999863705047L);
+        const T z = t * t, z2 = z * z, z4 = z2 * z2;
+        const T p01 = lit<T>(0.9999999114438097L) + lit<T>(-0.33332093851154876L) * z;
+        const T p23 = lit<T>(0.19971381339427896L) + lit<T>(-0.1402946143862437L) * z;
+        const T p45 = lit<T>(0.09942890702557436L) + lit<T>(-0.05990682171103162L) * z;
+        const T p67 = lit<T>(0.0245587793795391L) + lit<T>(-0.004780962158604086L) * z;
+        T r = (p01 + z2 * p23) + z4 * (p45 + z2 * p67);
         r = r * t;
         const T half_pi = lit<T>(1.57079632679489661923L), pi = lit<T>(3.14159265358979323846L);
         r = select<T>(steep, half_pi - r, r);

@@ -1,0 +1,118 @@
+// rectsample/sr_cosine.hpp - spherical rectangles warped by the receiver's cosine ("sr-cos").
+//
+// Hart, Pharr, Mueller, Lopes, McGuire & Shirley, "Practical product sampling by fitting and
+// composing warps", EGSR 2020, sec. 4.1: a bilinear density on the unit square with the
+// receiver's clamped cosines at the light's four corners as corner values, composed with the
+// spherical-rectangle map (sr.hpp). The pdf is exact: the bilinear density at the warped u
+// times the density of the SR map there (1/Omega, or the memo fallback's density).
+#pragma once
+
+#include "sr.hpp"
+
+namespace rectsample {
+
+namespace detail {
+/// Floor of the corner weights (cosines lie in [0, 1]): keeps the density positive on the whole
+/// light, so that nothing the integrand may reach gets probability zero (the receiver's
+/// horizon can cut the light; all four weights may be zero) and never divides by zero.
+constexpr long double sr_cos_floor = 0.01L;
+
+/// Sample the linear density proportional to lerp(x, a, b) on [0,1] (Hart et al. 2020, eq. 7).
+template <class T> T sample_linear(const T& u, const T& a, const T& b) {
+    const T l = a * a + u * (b * b - a * a);
+    const T x = u * (a + b) / (a + root(vmax(l, lit<T>(0))));
+    return clamp(x, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
+}
+/// Its inverse: the CDF, x (a (2 - x) + b x) / (a + b).
+template <class T> T invert_linear(const T& x, const T& a, const T& b) {
+    return x * (a * (lit<T>(2) - x) + b * x) / (a + b);
+}
+}  // namespace detail
+
+template <class T>
+class sr_cos_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+
+    /// Setup: the SR setup, and the receiver's clamped cosines towards the four corners.
+    sr_cos_sampler(const rect<T>& light, const vec3<T>& p, const vec3<T>& receiver_normal,
+                   const sr_params& prm = sr_params::defaults<scalar_t<T>>())
+        : sr_(light, p, prm) {
+        const detail::rect_view<T>& v = sr_.view();
+        const T zero = lit<T>(0), one = lit<T>(1);
+        const T ln = length(receiver_normal);
+        const mask_t<T> nok = ln > zero && isfinite(ln);
+        const vec3<T> nr = receiver_normal / select<T>(nok, ln, one);
+        const T mx = dot(nr, v.ux), my = dot(nr, v.uy), mz = dot(nr, v.f.nf);
+        const T h = select<T>(v.f.valid, v.f.h, one);
+        auto cosine = [&](const T& x, const T& y) {
+            const T c = (mx * x + my * y - mz * h) / detail::root(x * x + y * y + h * h);
+            return vmax(select<T>(isfinite(c), c, zero), lit<T>(detail::sr_cos_floor));
+        };
+        const T x0 = v.f.x0, x1 = v.f.x1, y0 = v.f.y0, y1 = v.f.y1;
+        w00_ = cosine(x0, y0);  // u = (0, 0) is the corner (x0, y0), u = (1, 0) is (x1, y0), ...
+        w10_ = cosine(x1, y0);
+        w01_ = cosine(x0, y1);
+        w11_ = cosine(x1, y1);
+        inv_sum_ = one / (w00_ + w10_ + w01_ + w11_);
+        valid_ = sr_.valid() && nok;
+    }
+
+    mask valid() const { return valid_; }
+    T solid_angle() const { return sr_.solid_angle(); }
+
+    /// Bilinear warp (Hart et al. 2020, eqs. 7-8: v from the marginal, then u given v), then SR.
+    light_sample<T> sample(const vec2<T>& u) const {
+        const vec2<T> w = warp(u);
+        light_sample<T> r = sr_.sample(w);
+        r.pdf = r.pdf * density(w);
+        r.valid = r.valid && valid_;
+        return detail::sanitize(r);
+    }
+
+    void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const {
+        for (std::size_t i = 0; i < n; ++i) out[i] = sample(u[i]);
+    }
+
+    /// Density of wi w.r.t. solid angle: SR's density times the bilinear density at SR's inverse.
+    T pdf(const vec3<T>& wi) const {
+        const T p = sr_.pdf(wi);
+        const light_inverse<T> iv = sr_.invert(wi);
+        const T d = p * density(iv.u);
+        return select<T>(valid_ && iv.valid && isfinite(d), d, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi: SR's inverse, then the bilinear CDFs.
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        light_inverse<T> r = sr_.invert(wi);
+        const T v = detail::invert_linear(r.u.y, w00_ + w10_, w01_ + w11_);
+        const T a = w00_ + r.u.y * (w01_ - w00_), b = w10_ + r.u.y * (w11_ - w10_);
+        const T u = detail::invert_linear(r.u.x, a, b);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        r.valid = r.valid && valid_;
+        r.u = select(r.valid, vec2<T>{clamp(u, lit<T>(0), top), clamp(v, lit<T>(0), top)}, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
+    /// Corner weights (for tests): clamped cosines at u = (0,0), (1,0), (0,1), (1,1).
+    T weight(int i) const { return i == 0 ? w00_ : i == 1 ? w10_ : i == 2 ? w01_ : w11_; }
+
+private:
+    vec2<T> warp(const vec2<T>& u) const {
+        const T v = detail::sample_linear(u.y, w00_ + w10_, w01_ + w11_);
+        const T a = w00_ + v * (w01_ - w00_), b = w10_ + v * (w11_ - w10_);
+        return {detail::sample_linear(u.x, a, b), v};
+    }
+    /// Bilinear density on the unit square, 4 bilerp(u, v) / sum of the weights (Hart et al. eq. 6).
+    T density(const vec2<T>& w) const {
+        const T a = w00_ + w.y * (w01_ - w00_), b = w10_ + w.y * (w11_ - w10_);
+        return lit<T>(4) * (a + w.x * (b - a)) * inv_sum_;
+    }
+
+    sr_sampler<T> sr_;
+    T w00_{}, w10_{}, w01_{}, w11_{}, inv_sum_{};
+    mask_t<T> valid_{};
+};
+
+}  // namespace rectsample
