@@ -1,0 +1,450 @@
+// tests/test_sr.cpp - spherical rectangles (sr.hpp) and their cosine warp (sr_cosine.hpp).
+#include <catch2/catch.hpp>
+
+#include <rectsample/analytic.hpp>
+#include <rectsample/sr.hpp>
+#include <rectsample/sr_cosine.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#if __has_include(<experimental/simd>)
+#include <rectsample/simd.hpp>
+#define RECTSAMPLE_TEST_SIMD 1
+#endif
+
+using namespace rectsample;
+using LD = long double;
+
+namespace {
+
+struct setup {
+    rect<double> light;
+    vec3<double> p;
+};
+
+struct rng {
+    std::mt19937_64 g;
+    explicit rng(unsigned long long s) : g(s) {}
+    double U(double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); }
+    vec3<double> dir() {
+        const double z = U(-1, 1), ph = U(0, 6.283185307179586), r = std::sqrt(1 - z * z);
+        return {r * std::cos(ph), r * std::sin(ph), z};
+    }
+    void frame(const vec3<double>& n, vec3<double>& e1, vec3<double>& e2) {
+        const vec3<double> t = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
+        e1 = normalize(cross(t, n));
+        e2 = cross(n, e1);
+    }
+    // stress-bank.md "typical"
+    setup typical() {
+        const vec3<double> n = dir();
+        vec3<double> e1, e2;
+        frame(n, e1, e2);
+        const vec3<double> c{U(-5, 5), U(-5, 5), U(-5, 5)};
+        setup s{make_rect_centered(c, e1, e2, U(0.1, 1), U(0.1, 1)).value, {}};
+        s.p = c + dir() * U(0.3, 5);
+        return s;
+    }
+    // stress-bank.md "glancing": p at height h (signed) over the plane at (alpha, beta) from the centre
+    setup glancing(bool over, double h) {
+        const vec3<double> n = dir();
+        vec3<double> e1, e2;
+        frame(n, e1, e2);
+        const double a = U(0.5, 2), b = U(0.5, 2);
+        const vec3<double> c{U(-1, 1), U(-1, 1), U(-1, 1)};
+        double al, be;
+        do {
+            al = U(-1.5 * a, 1.5 * a);
+            be = U(-1.5 * b, 1.5 * b);
+        } while ((std::abs(al) < a / 2 && std::abs(be) < b / 2) != over);
+        return {make_rect_centered(c, e1, e2, a / 2, b / 2).value, c + e1 * al + e2 * be + n * h};
+    }
+    setup tiny() {
+        const vec3<double> n = dir();
+        vec3<double> e1, e2;
+        frame(n, e1, e2);
+        const vec3<double> c{U(-1, 1), U(-1, 1), U(-1, 1)};
+        return {make_rect_centered(c, e1, e2, 0.5e-4, 0.5e-4).value, c + dir() * 10.0};
+    }
+    vec2<double> u() { return {U(0, 1), U(0, 1)}; }
+};
+
+/// The same configuration with p mirrored to the emitting side if it was behind.
+setup in_front(setup s) {
+    const double h = dot(s.p - s.light.s, s.light.n);
+    if (h < 0) s.p = s.p - s.light.n * (2 * h);
+    return s;
+}
+
+/// Density actually sampled: 1 / |d wi/du1 x d wi/du2|, central differences in long double.
+template <class S>
+LD fd_density(const S& s, LD u1, LD u2) {
+    const LD d = 1e-8L;
+    auto at = [&](LD a, LD b) { return s.sample(vec2<LD>{a, b}).wi; };
+    const vec3<LD> du = (at(u1 + d, u2) - at(u1 - d, u2)) / (2 * d);
+    const vec3<LD> dv = (at(u1, u2 + d) - at(u1, u2 - d)) / (2 * d);
+    return 1 / length(cross(du, dv));
+}
+
+template <class F>
+LD rel_err(F got, LD want) {
+    return std::abs(static_cast<LD>(got) / want - 1);
+}
+
+}  // namespace
+
+TEST_CASE("sr: solid angle agrees with Van Oosterom-Strackee in long double", "[sr]") {
+    rng r(1);
+    int n = 0;
+    for (int k = 0; k < 2000; ++k) {
+        const setup s = r.typical();
+        const LD want = solid_angle(rect_cast<LD>(s.light), vec_cast<LD>(s.p));
+        if (!(want > 0)) continue;
+        const sr_sampler<double> sd(s.light, s.p);
+        REQUIRE(rel_err(sd.solid_angle(), want) <= 1e-12L);
+        const rect<float> lf = rect_cast<float>(s.light);
+        const vec3<float> pf = vec_cast<float>(s.p);
+        const LD want_f = solid_angle(rect_cast<LD>(lf), vec_cast<LD>(pf));
+        REQUIRE(rel_err(sr_sampler<float>(lf, pf).solid_angle(), want_f) <= 1e-5L);  // float extents x0, x1: eps |x| / lx
+        ++n;
+    }
+    REQUIRE(n > 900);
+}
+
+TEST_CASE("sr: pdf is the exact density of the map, in every regime (finite differences, long double)", "[sr]") {
+    rng r(2);
+    // thresholds that put some configurations in each regime: SR, sec. 3.3 identity, sec. 3.4 area
+    sr_params p_sr = sr_params::defaults<double>();
+    sr_params p_id = p_sr;
+    p_id.small_angle = 1e9;  // every configuration below: first component is the identity
+    sr_params p_ta = p_sr;
+    p_ta.taylor = 1e9;  // every configuration: area sampling
+    int n = 0;
+    for (const sr_params& prm : {p_sr, p_id, p_ta}) {
+        for (int k = 0; k < 200; ++k) {
+            const setup s = (k % 3 == 0) ? r.typical() : r.glancing(k % 3 == 1, (k % 2 ? 1 : 1) * std::pow(10.0, r.U(-3, -1)));
+            const sr_sampler<LD> ld(rect_cast<LD>(s.light), vec_cast<LD>(s.p), prm);
+            if (!ld.valid()) continue;
+            for (int j = 0; j < 8; ++j) {
+                const vec2<double> u{r.U(0.01, 0.99), r.U(0.01, 0.99)};
+                const light_sample<LD> x = ld.sample(vec2<LD>{u.x, u.y});
+                REQUIRE(x.valid);
+                REQUIRE(rel_err(x.pdf, fd_density(ld, u.x, u.y)) <= 1e-4L);
+                REQUIRE(rel_err(ld.pdf(x.wi), x.pdf) <= 1e-9L);
+                ++n;
+            }
+        }
+    }
+    REQUIRE(n > 2000);
+}
+
+TEST_CASE("sr: float and double follow the long-double map with the same thresholds", "[sr]") {
+    rng r(3);
+    long n = 0, far_f = 0;
+    for (int k = 0; k < 1500; ++k) {
+        const setup s = (k % 4 == 0) ? r.typical() : (k % 4 == 1) ? r.glancing(false, std::pow(10.0, r.U(-6, -2)))
+                                                   : (k % 4 == 2) ? r.glancing(true, std::pow(10.0, r.U(-6, -2)))
+                                                                  : r.tiny();
+        const rect<float> lf = rect_cast<float>(s.light);
+        const vec3<float> pf = vec_cast<float>(s.p);
+        const sr_sampler<float> sf(lf, pf);
+        const sr_sampler<LD> ref_f(rect_cast<LD>(lf), vec_cast<LD>(pf), sr_params::defaults<float>());
+        const sr_sampler<double> sd(s.light, s.p);
+        const sr_sampler<LD> ref_d(rect_cast<LD>(s.light), vec_cast<LD>(s.p), sr_params::defaults<double>());
+        REQUIRE(bool(sf.valid()) == bool(ref_f.valid()));
+        if (!sf.valid()) continue;
+        for (int j = 0; j < 10; ++j) {
+            const vec2<double> u = r.u();
+            const vec2<float> uf{static_cast<float>(u.x), std::min(static_cast<float>(u.y), one_minus_epsilon<float>())};
+            const light_sample<float> a = sf.sample(uf);
+            const light_sample<LD> ra = ref_f.sample(vec2<LD>{uf.x, uf.y});
+            REQUIRE(a.valid);
+            REQUIRE(std::isfinite(a.pdf));
+            REQUIRE(a.pdf > 0);
+            REQUIRE(rel_err(a.pdf, ra.pdf) <= 1e-3L);
+            const LD e = std::max(std::abs(a.uv.x - ra.uv.x), std::abs(a.uv.y - ra.uv.y));
+            REQUIRE(e <= 1e-2L);
+            far_f += e > 1e-3L;
+            const light_sample<double> b = sd.sample(u);
+            const light_sample<LD> rb = ref_d.sample(vec2<LD>{u.x, u.y});
+            REQUIRE(rel_err(b.pdf, rb.pdf) <= 1e-9L);
+            REQUIRE(std::max(std::abs(b.uv.x - rb.uv.x), std::abs(b.uv.y - rb.uv.y)) <= 1e-9L);
+            ++n;
+        }
+    }
+    REQUIRE(n > 10000);
+    REQUIRE(far_f <= n / 10000);  // <= 0.01% of float points more than 1e-3 from the exact map
+}
+
+TEST_CASE("sr: invert is the inverse of sample; pdf(sample) == pdf(direction)", "[sr]") {
+    rng r(4);
+    int n = 0;
+    for (int k = 0; k < 1000; ++k) {
+        const setup s = (k % 2) ? r.typical() : r.glancing(k % 4 == 0, std::pow(10.0, r.U(-4, -2)));
+        const sr_sampler<double> sd(s.light, s.p);
+        const sr_sampler<float> sf(rect_cast<float>(s.light), vec_cast<float>(s.p));
+        for (int j = 0; j < 8 && sd.valid(); ++j) {
+            const vec2<double> u = r.u();
+            const light_sample<double> x = sd.sample(u);
+            const light_inverse<double> iv = sd.invert(x.wi);
+            REQUIRE(iv.valid);
+            REQUIRE(std::abs(iv.u.x - u.x) <= 1e-7);
+            REQUIRE(std::abs(iv.u.y - u.y) <= 1e-7);
+            REQUIRE(rel_err(sd.pdf(x.wi), x.pdf) <= 1e-9L);
+            ++n;
+        }
+        if (k % 2 && sf.valid()) {  // float directions on typical configurations
+            const vec2<float> u{static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+            const light_sample<float> x = sf.sample(u);
+            const light_inverse<float> iv = sf.invert(x.wi);
+            REQUIRE(iv.valid);
+            REQUIRE(std::abs(iv.u.x - u.x) <= 1e-3f);
+            REQUIRE(std::abs(iv.u.y - u.y) <= 1e-3f);
+            REQUIRE(rel_err(sf.pdf(x.wi), static_cast<LD>(x.pdf)) <= 1e-4L);
+        }
+    }
+    REQUIRE(n > 3000);
+}
+
+TEST_CASE("sr: u on the edges of [0,1)^2 gives points on the light and directions that hit it", "[sr]") {
+    rng r(5);
+    const float top = one_minus_epsilon<float>();
+    for (int k = 0; k < 500; ++k) {
+        const setup s = (k % 3 == 0) ? r.typical() : r.glancing(k % 3 == 1, std::pow(10.0, r.U(-6, -2)));
+        const rect<float> lf = rect_cast<float>(s.light);
+        const sr_sampler<float> sf(lf, vec_cast<float>(s.p));
+        if (!sf.valid()) continue;
+        for (float a : {0.0f, 0.5f, top})
+            for (float b : {0.0f, 0.5f, top}) {
+                const light_sample<float> x = sf.sample({a, b});
+                REQUIRE(x.valid);
+                REQUIRE(x.uv.x >= 0.0f);
+                REQUIRE(x.uv.x <= 1.0f);
+                REQUIRE(x.uv.y >= 0.0f);
+                REQUIRE(x.uv.y <= 1.0f);
+                REQUIRE(sf.pdf(x.wi) > 0.0f);
+            }
+    }
+}
+
+TEST_CASE("sr: estimates of the integral of cos theta' agree with the analytic value", "[sr]") {
+    rng r(6);
+    for (int k = 0; k < 6; ++k) {
+        const setup s = (k < 3) ? r.typical() : r.glancing(false, 1e-3);
+        const LD exact = cosine_weighted_solid_angle(rect_cast<LD>(s.light), vec_cast<LD>(s.p));
+        const sr_sampler<double> sd(s.light, s.p);
+        if (!sd.valid()) continue;
+        const detail::rect_view<double>& v = sd.view();
+        LD sum = 0, sum2 = 0;
+        const int n = 20000;
+        for (int i = 0; i < n; ++i) {
+            const light_sample<double> x = sd.sample(r.u());
+            const LD f = x.valid ? -dot(vec_cast<LD>(x.wi), vec_cast<LD>(v.f.nf)) / x.pdf : 0;
+            sum += f;
+            sum2 += f * f;
+        }
+        const LD mean = sum / n, se = std::sqrt(std::max<LD>(sum2 / n - mean * mean, 0) / n);
+        REQUIRE(std::abs(mean - exact) <= 5 * se + 1e-9L * exact);
+    }
+}
+
+TEST_CASE("sr: bad input gives valid false, pdf 0 and no NaN", "[sr]") {
+    const rect<float> light = make_rect(vec3<float>{0, 0, 0}, vec3<float>{1, 0, 0}, vec3<float>{0, 1, 0}).value;
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const rect<float> zero{};
+    struct bad_case {
+        rect<float> l;
+        vec3<float> p;
+    };
+    const std::vector<bad_case> cases{{light, {0.5f, 0.5f, -1}}, {light, {0.5f, 0.5f, 0}}, {light, {nan, 0, 1}},
+                                      {light, {0, inf, 1}},       {zero, {0, 0, 1}},        {light, {2, 2, -1e-30f}}};
+    for (const sr_params& prm : {sr_params::defaults<float>(), sr_params::nofix()})
+        for (const bad_case& c : cases) {
+            const sr_sampler<float> s(c.l, c.p, prm);
+            REQUIRE_FALSE(s.valid());
+            REQUIRE(s.solid_angle() == 0.0f);
+            const light_sample<float> x = s.sample({0.3f, 0.7f});
+            REQUIRE_FALSE(x.valid);
+            REQUIRE(x.pdf == 0.0f);
+            REQUIRE(std::isfinite(x.point.x + x.point.y + x.point.z + x.wi.x + x.wi.y + x.wi.z + x.distance));
+            REQUIRE(s.pdf(vec3<float>{0, 0, -1}) == 0.0f);
+            REQUIRE_FALSE(s.invert(vec3<float>{0, 0, -1}).valid);
+            const sr_cos_sampler<float> sc(c.l, c.p, vec3<float>{0, 0, 1}, prm);
+            REQUIRE_FALSE(sc.valid());
+            REQUIRE(sc.sample({0.3f, 0.7f}).pdf == 0.0f);
+        }
+    // a valid setup: directions that miss, NaN directions
+    const sr_sampler<float> s(light, {0.5f, 0.5f, 1});
+    REQUIRE(s.valid());
+    REQUIRE(s.pdf(vec3<float>{0, 0, 1}) == 0.0f);
+    REQUIRE(s.pdf(vec3<float>{nan, 0, -1}) == 0.0f);
+    REQUIRE(s.pdf(normalize(vec3<float>{5, 0, -1})) == 0.0f);
+    REQUIRE_FALSE(s.invert(vec3<float>{nan, nan, nan}).valid);
+    const light_sample<float> x = s.sample({nan, 0.5f});  // NaN u: clamped, still finite
+    REQUIRE(std::isfinite(x.pdf));
+    // a receiver normal of zero or NaN
+    REQUIRE_FALSE(sr_cos_sampler<float>(light, {0.5f, 0.5f, 1}, vec3<float>{0, 0, 0}).valid());
+    REQUIRE_FALSE(sr_cos_sampler<float>(light, {0.5f, 0.5f, 1}, vec3<float>{nan, 0, 1}).valid());
+}
+
+TEST_CASE("sr-nofix: the textbook map is selectable and agrees with sr on typical configurations", "[sr]") {
+    rng r(7);
+    for (int k = 0; k < 200; ++k) {
+        const setup s = r.typical();
+        const sr_sampler<double> a(s.light, s.p), b(s.light, s.p, sr_params::nofix());
+        REQUIRE(bool(a.valid()) == bool(b.valid()));
+        if (!a.valid()) continue;
+        REQUIRE(rel_err(b.solid_angle(), a.solid_angle()) <= 1e-9L);
+        const vec2<double> u = r.u();
+        const light_sample<double> x = a.sample(u), y = b.sample(u);
+        REQUIRE(std::abs(x.uv.x - y.uv.x) <= 1e-6);
+        REQUIRE(std::abs(x.uv.y - y.uv.y) <= 1e-6);
+        const light_inverse<double> iv = b.invert(y.wi);
+        REQUIRE(std::abs(iv.u.x - u.x) <= 1e-6);
+        REQUIRE(std::abs(iv.u.y - u.y) <= 1e-6);
+    }
+}
+
+TEST_CASE("sr-cos: exact pdf, inverse, and the irradiance estimate", "[sr]") {
+    rng r(8);
+    int n = 0;
+    for (int k = 0; k < 300; ++k) {
+        const setup s = (k % 2) ? r.typical() : r.glancing(k % 4 == 0, std::pow(10.0, r.U(-3, -1)));
+        const vec3<double> nr = r.dir();  // the receiver's horizon often cuts the light
+        const sr_cos_sampler<LD> ld(rect_cast<LD>(s.light), vec_cast<LD>(s.p), vec_cast<LD>(nr), sr_params::defaults<double>());
+        const sr_cos_sampler<double> sd(s.light, s.p, nr);
+        REQUIRE(bool(ld.valid()) == bool(sd.valid()));
+        if (!sd.valid()) continue;
+        for (int i = 0; i < 4; ++i) REQUIRE(sd.weight(i) > 0.0);
+        for (int j = 0; j < 6; ++j) {
+            const vec2<double> u{r.U(0.01, 0.99), r.U(0.01, 0.99)};
+            const light_sample<LD> x = ld.sample(vec2<LD>{u.x, u.y});
+            REQUIRE(rel_err(x.pdf, fd_density(ld, u.x, u.y)) <= 1e-4L);
+            const light_sample<double> y = sd.sample(u);
+            REQUIRE(y.pdf > 0);
+            REQUIRE(rel_err(sd.pdf(y.wi), static_cast<LD>(y.pdf)) <= 1e-8L);
+            const light_inverse<double> iv = sd.invert(y.wi);
+            REQUIRE(iv.valid);
+            REQUIRE(std::abs(iv.u.x - u.x) <= 1e-7);
+            REQUIRE(std::abs(iv.u.y - u.y) <= 1e-7);
+            ++n;
+        }
+    }
+    REQUIRE(n > 1000);
+    // unoccluded irradiance (clamped receiver cosine) against Lambert's formula
+    for (int k = 0; k < 6; ++k) {
+        const setup s = r.typical();
+        const vec3<double> nr = r.dir();
+        const LD exact = projected_solid_angle(rect_cast<LD>(s.light), vec_cast<LD>(s.p), vec_cast<LD>(nr));
+        const sr_cos_sampler<double> sd(s.light, s.p, nr);
+        if (!sd.valid() || !(exact > 1e-6L)) continue;
+        LD sum = 0, sum2 = 0;
+        const int m = 20000;
+        for (int i = 0; i < m; ++i) {
+            const light_sample<double> x = sd.sample(r.u());
+            const LD f = x.valid ? std::max<LD>(0, dot(vec_cast<LD>(x.wi), vec_cast<LD>(nr))) / x.pdf : 0;
+            sum += f;
+            sum2 += f * f;
+        }
+        const LD mean = sum / m, se = std::sqrt(std::max<LD>(sum2 / m - mean * mean, 0) / m);
+        REQUIRE(std::abs(mean - exact) <= 5 * se + 1e-9L * exact);
+    }
+}
+
+#ifdef RECTSAMPLE_TEST_SIMD
+TEST_CASE("sr: native_simd<float> lanes equal the scalar sampler, lanes in different regimes", "[sr][simd]") {
+    using P = std::experimental::native_simd<float>;
+    constexpr std::size_t W = P::size();
+    rng r(9);
+    for (int round = 0; round < 40; ++round) {
+        // per lane: typical (SR), tiny (sec. 3.4 area), glancing-outside at 1e-12 (sec. 3.3 identity),
+        // glancing-over, behind (invalid)
+        std::vector<setup> s(W);
+        for (std::size_t i = 0; i < W; ++i) {
+            switch ((i + static_cast<std::size_t>(round)) % 5) {
+                case 0: s[i] = in_front(r.typical()); break;
+                case 1: s[i] = in_front(r.tiny()); break;
+                case 2:  // axis-aligned, so that the height 1e-12 survives the cast to float
+                    s[i] = {make_rect(vec3<double>{0, 0, 0}, vec3<double>{1, 0, 0}, vec3<double>{0, 1, 0}).value,
+                            vec3<double>{-r.U(0.1, 1), r.U(0, 1), 1e-12}};
+                    break;
+                case 3: s[i] = r.glancing(true, 1e-2); break;
+                default: s[i] = r.glancing(false, -1e-3); break;
+            }
+        }
+        rect<P> lp;
+        vec3<P> pp;
+        vec2<P> up;
+        std::vector<vec2<float>> us(W);
+        auto set = [](P& v, std::size_t i, float x) { v[i] = x; };
+        for (std::size_t i = 0; i < W; ++i) {
+            const rect<float> lf = rect_cast<float>(s[i].light);
+            const vec3<float> pf = vec_cast<float>(s[i].p);
+            set(lp.s.x, i, lf.s.x), set(lp.s.y, i, lf.s.y), set(lp.s.z, i, lf.s.z);
+            set(lp.ux.x, i, lf.ux.x), set(lp.ux.y, i, lf.ux.y), set(lp.ux.z, i, lf.ux.z);
+            set(lp.uy.x, i, lf.uy.x), set(lp.uy.y, i, lf.uy.y), set(lp.uy.z, i, lf.uy.z);
+            set(lp.n.x, i, lf.n.x), set(lp.n.y, i, lf.n.y), set(lp.n.z, i, lf.n.z);
+            set(lp.lx, i, lf.lx), set(lp.ly, i, lf.ly);
+            set(pp.x, i, pf.x), set(pp.y, i, pf.y), set(pp.z, i, pf.z);
+            us[i] = {static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+            set(up.x, i, us[i].x), set(up.y, i, us[i].y);
+        }
+        const sr_sampler<P> sp(lp, pp);
+        const light_sample<P> xp = sp.sample(up);
+        // pdf and inverse of the same directions (the scalar sampler's): glancing hits amplify
+        // last-bit differences (FMA contraction differs between the two paths)
+        vec3<P> wp;
+        for (std::size_t i = 0; i < W; ++i) {
+            const light_sample<float> xf = sr_sampler<float>(rect_cast<float>(s[i].light), vec_cast<float>(s[i].p)).sample(us[i]);
+            set(wp.x, i, xf.wi.x), set(wp.y, i, xf.wi.y), set(wp.z, i, xf.wi.z);
+        }
+        const P pdfp = sp.pdf(wp);
+        const light_inverse<P> ivp = sp.invert(wp);
+        const vec3<P> nr{P(0.3f), P(-0.2f), P(0.9f)};
+        const sr_cos_sampler<P> cp(lp, pp, nr);
+        const light_sample<P> cxp = cp.sample(up);
+        bool saw_t = false, saw_i = false, saw_sr = false;
+        for (std::size_t i = 0; i < W; ++i) {
+            const sr_sampler<float> sf(rect_cast<float>(s[i].light), vec_cast<float>(s[i].p));
+            const light_sample<float> xf = sf.sample(us[i]);
+            REQUIRE(bool(sp.valid()[i]) == bool(sf.valid()));
+            REQUIRE(bool(sp.taylor_regime()[i]) == bool(sf.taylor_regime()));
+            REQUIRE(bool(sp.identity_regime()[i]) == bool(sf.identity_regime()));
+            saw_t |= bool(sf.taylor_regime());
+            saw_i |= bool(sf.identity_regime());
+            saw_sr |= sf.valid() && !sf.taylor_regime() && !sf.identity_regime();
+            REQUIRE(bool(xp.valid[i]) == bool(xf.valid));
+            REQUIRE(std::abs(xp.pdf[i] - xf.pdf) <= 1e-5f * xf.pdf);
+            REQUIRE(std::abs(xp.uv.x[i] - xf.uv.x) <= 1e-5f);
+            REQUIRE(std::abs(xp.uv.y[i] - xf.uv.y) <= 1e-5f);
+            REQUIRE(std::abs(xp.wi.x[i] - xf.wi.x) <= 1e-5f);
+            REQUIRE(std::abs(xp.wi.z[i] - xf.wi.z) <= 1e-5f);
+            const float pdff = sf.pdf(xf.wi);
+            REQUIRE(std::abs(pdfp[i] - pdff) <= 1e-5f * pdff);
+            const light_inverse<float> ivf = sf.invert(xf.wi);
+            // A float direction does not pin down where it meets the light to 1e-3 of its size when
+            // the light is 1e-4 wide at distance 10 or lies 1e-12 below p (last-bit differences, e.g.
+            // FMA contraction, move the hit by more): no inverse comparison for those lanes.
+            const std::size_t kind = (i + static_cast<std::size_t>(round)) % 5;
+            if (kind != 1 && kind != 2) {
+                INFO("lane " << i << " kind " << kind);
+                REQUIRE(bool(ivp.valid[i]) == bool(ivf.valid));
+                REQUIRE(std::abs(ivp.u.x[i] - ivf.u.x) <= 1e-3f);
+                REQUIRE(std::abs(ivp.u.y[i] - ivf.u.y) <= 1e-3f);
+            }
+            const sr_cos_sampler<float> cf(rect_cast<float>(s[i].light), vec_cast<float>(s[i].p), vec3<float>{0.3f, -0.2f, 0.9f});
+            const light_sample<float> cxf = cf.sample(us[i]);
+            REQUIRE(std::abs(cxp.pdf[i] - cxf.pdf) <= 1e-5f * cxf.pdf);
+        }
+        if (W >= 5) {
+            REQUIRE(saw_t);
+            REQUIRE(saw_i);
+            REQUIRE(saw_sr);
+        }
+    }
+}
+#endif
