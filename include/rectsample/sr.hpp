@@ -23,6 +23,8 @@
 #include "detail/fast_trig.hpp"
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 #if defined(__GNUC__) || defined(__clang__)
 #define RECTSAMPLE_SR_INLINE inline __attribute__((always_inline))
@@ -78,6 +80,32 @@ template <class T> sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
 template <class T> sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
     return {select<T>(m, a.s, b.s), select<T>(m, a.c, b.c)};
 }
+/// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits;
+/// packets fall back to 1/m.
+template <class T> T inverse_power_of_two(const T& m) {
+    if constexpr (std::is_same<T, float>::value) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &m, sizeof bits);
+        std::uint32_t e = (bits >> 23) & 0xffu;
+        e = e > 253u ? 253u : e;
+        const std::uint32_t kb = (254u - e) << 23;
+        float k;
+        std::memcpy(&k, &kb, sizeof k);
+        return k;
+    } else if constexpr (std::is_same<T, double>::value) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &m, sizeof bits);
+        std::uint64_t e = (bits >> 52) & 0x7ffu;
+        e = e > 2045u ? 2045u : e;
+        const std::uint64_t kb = (2046u - e) << 52;
+        double k;
+        std::memcpy(&k, &kb, sizeof k);
+        return k;
+    } else {
+        return lit<T>(1) / m;
+    }
+}
+
 /// Half the solid angle of a spherical triangle with triple product `triple` (>= 0) and
 /// VOS denominator `den`, as (sin, cos): Van Oosterom & Strackee 1983, eq. 8.
 template <class T> sin_cos<T> half_angle(const T& triple, const T& den) {
@@ -165,8 +193,8 @@ public:
         // of the VOS products (degree 6) for huge or far lights, in float
         const T xc = (xa + xb) * lit<T>(0.5), yc = (ya + yb) * lit<T>(0.5);
         const T m = vmax(vmax(vmax(abs(xc), abs(yc)), vmax(hf, lxo_)), lyo_);
-        k_ = one / m;
-        ik_ = m;
+        k_ = detail::inverse_power_of_two(m);  // exact scaling where the type allows it
+        ik_ = one / k_;
         const T h = hf * k_, x0 = xa * k_, x1 = xb * k_;
         lx_ = lxo_ * k_;
         ly_ = lyo_ * k_;
@@ -236,21 +264,31 @@ public:
         const T top = lit<T>(one_minus_epsilon<T>());
         const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
         const mask_t<T> sr = valid_ && !taylor_ && !ident_;
-        // first component (scaled units): Urena eqs. (6)-(8), or the identity (memo sec. 3.3/3.4)
-        // (x itself, not x0 + a, feeds the direction: it keeps its precision near the foot)
-        T x = x0_ + u1 * lx_;
-        if (any_of<T>(sr)) x = select<T>(sr, first_component(u1), x);
-        x = clamp(x, x0_, x1_);
+        // First component (scaled units): Urena eqs. (6)-(8) as x = X / Wt, or the identity
+        // (memo secs. 3.3/3.4, Wt = 1). The second component is computed on the homogeneous
+        // (X, y Wt, h Wt), so that its square roots need not wait for the division by Wt.
+        T X = x0_ + u1 * lx_, Wt = one;
+        if (any_of<T>(sr)) {
+            const detail::sin_cos<T> fc = first_component(u1);  // (X, W)
+            // bring (X, W) to magnitude ~1 (exactly, by a power of two, for scalars): the
+            // products below have degree up to 6 and W alone can be 1e-7 at glancing angles
+            const T sc = detail::inverse_power_of_two(vmax(abs(fc.s), fc.c));
+            X = select<T>(sr, fc.s * sc, X);
+            Wt = select<T>(sr, fc.c * sc, one);
+        }
+        X = clamp(X, x0_ * Wt, x1_ * Wt);
+        const T iW = one / Wt;
+        const T x = clamp(X * iW, x0_, x1_);  // x itself (not x0 + a) keeps its precision near the foot
         const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
-        // second component, Urena eqs. (9)-(10); v and 1 - v in the mirrored frame
-        const T Ds = x * x + h2_;
+        // second component, Urena eqs. (9)-(10), homogeneous; v and 1 - v in the mirrored frame
+        const T Ds = X * X + h2_ * (Wt * Wt);  // (x^2 + h^2) Wt^2
         const T D = detail::root(Ds);
-        const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
+        const detail::elevation<T> el = detail::make_elevation(Ds, y0_ * Wt, y1_ * Wt, ly_ * Wt);
         const T vlo = select<T>(flip_, one - u2, u2), vhi = select<T>(flip_, u2, one - u2);
         const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
         const T G = detail::root(P * Q), M = D * el.r0 * el.r1;
         const T inv = one / (G * M);
-        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv;  // h_v D / detail::root(1 - h_v^2)
+        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv * iW;  // h_v D / sqrt(1 - h_v^2)
         const T y_sr = select<T>(flip_, -ym, ym);
         const T bt = u2 * ly_;  // sec. 3.4: uniform on the light
         const T y = select<T>(taylor_, y0o_ + bt, clamp(y_sr, y0o_, y0o_ + ly_));
@@ -258,7 +296,7 @@ public:
 
         light_sample<T> r;
         r.point = v_.s + v_.ux * (a * ik_) + v_.uy * (b * ik_);
-        T inv_d = G * G * inv, dist = M * M * inv;
+        T inv_d = G * G * inv * Wt, dist = M * M * inv * iW;
         r.pdf = inv_omega_;
         if (any_of<T>(ident_))  // sec. 3.3: D^2 / (lx h (h1 - h0)), the density of x uniform, h_v uniform
             r.pdf = select<T>(ident_, Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR), r.pdf);
@@ -347,14 +385,18 @@ private:
     /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit
     /// amplifies by 1/cos(theta') = t/h (glancing directions).
     mask_t<T> inside(const detail::plane_hit<T>& hit) const {
-        const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t / v_.f.h;
-        const T tx = tol_x_ + amp * abs(hit.a + v_.f.x0), ty = tol_y_ + amp * abs(hit.b + v_.f.y0);
-        return valid_ && v_.f.valid && hit.cos_light > lit<T>(0) && isfinite(hit.t) && hit.a >= -tx &&
-               hit.a <= lxo_ + tx && hit.b >= -ty && hit.b <= lyo_ + ty;
+        // tolerance tol + 8 eps |coordinate| t / h, compared after multiplying through by h > 0
+        const T h = select<T>(v_.f.valid, v_.f.h, lit<T>(1));
+        const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t;
+        const T tx = tol_x_ * h + amp * abs(hit.a + v_.f.x0), ty = tol_y_ * h + amp * abs(hit.b + v_.f.y0);
+        const T ah = hit.a * h, bh = hit.b * h;
+        return valid_ && v_.f.valid && hit.cos_light > lit<T>(0) && isfinite(hit.t) && ah >= -tx &&
+               ah <= lxo_ * h + tx && bh >= -ty && bh <= lyo_ * h + ty;
     }
 
-    /// x(u): the abscissa where the strip [x0, x] subtends u Omega (half-angle form of Urena eqs. 6-8).
-    T first_component(const T& u1) const {
+    /// x(u) = X / W: the abscissa where the strip [x0, x] subtends u Omega (half-angle form of
+    /// Urena eqs. 6-8, file comment), returned as {X, W} in a sin_cos pair.
+    detail::sin_cos<T> first_component(const T& u1) const {
         using sc = detail::sin_cos<T>;
         const T half = lit<T>(0.5), zero = lit<T>(0), one = lit<T>(1);
         const mask_t<T> lo = u1 < half;
@@ -371,9 +413,8 @@ private:
         const T Kp = select<T>(tp.c >= zero, c1_ * tp.c + a1_ * Sp, c0_ * tm.c - a0_ * Sm);
         const T Km = select<T>(tm.c >= zero, c1_ * tm.c + a1_ * Sm, c0_ * tp.c - a0_ * Sp);
         const T num = Sm * tp.c - tm.c * Sp;  // sin(tau), tau = (theta_- - theta_+)/2
-        const T W2 = lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero);
-        const T W = detail::root(W2);
-        return clamp(h_ * num / select<T>(W > zero, W, one), x0_, x1_);
+        const T W = detail::root(lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero));
+        return {h_ * num, vmax(W, lit<T>(std::numeric_limits<scalar_t<T>>::min()))};  // x = X / W
     }
 
     // ---- sr-nofix: the textbook map (Urena et al. 2013, Algorithm 1), no fixes ----
