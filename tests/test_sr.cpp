@@ -448,3 +448,25 @@ TEST_CASE("sr: native_simd<float> lanes equal the scalar sampler, lanes in diffe
     }
 }
 #endif
+
+TEST_CASE("sr: the batch entry point returns what sample(u) returns", "[sr]") {
+    rng r(10);
+    for (int k = 0; k < 300; ++k) {
+        const setup s = (k % 3 == 0) ? r.typical() : (k % 3 == 1) ? r.tiny() : r.glancing(k % 2 == 0, std::pow(10.0, r.U(-6, -2)));
+        const sr_sampler<float> sf(rect_cast<float>(s.light), vec_cast<float>(s.p));
+        std::vector<vec2<float>> u(19);
+        for (auto& x : u) x = {static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+        u[0] = {0.0f, one_minus_epsilon<float>()};
+        std::vector<light_sample<float>> out(u.size());
+        sf.sample(u.data(), out.data(), u.size());
+        for (std::size_t i = 0; i < u.size(); ++i) {
+            const light_sample<float> one = sf.sample(u[i]);
+            REQUIRE(bool(out[i].valid) == bool(one.valid));
+            REQUIRE(out[i].pdf == one.pdf);
+            REQUIRE(out[i].uv.x == one.uv.x);
+            REQUIRE(out[i].uv.y == one.uv.y);
+            REQUIRE(std::abs(out[i].wi.x - one.wi.x) <= 1e-6f);
+            REQUIRE(std::abs(out[i].point.y - one.point.y) <= 1e-6f * (1 + std::abs(one.point.y)));
+        }
+    }
+}

@@ -21,6 +21,7 @@
 
 #include "area.hpp"
 #include "detail/fast_trig.hpp"
+#include "detail/pack4.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -101,10 +102,20 @@ template <class T> T inverse_power_of_two(const T& m) {
         double k;
         std::memcpy(&k, &kb, sizeof k);
         return k;
-    } else {
+    }
+#ifdef RECTSAMPLE_HAS_PACK4
+    else if constexpr (std::is_same<T, f4>::value) {
+        return inverse_power_of_two_f4(m);
+    }
+#endif
+    else {
         return lit<T>(1) / m;
     }
 }
+
+struct broadcast_tag {};
+template <class T, class U> T bcast(const U& u) { return T(u); }
+template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T(u.s), T(u.c)}; }
 
 /// Half the solid angle of a spherical triangle with triple product `triple` (>= 0) and
 /// VOS denominator `den`, as (sin, cos): Van Oosterom & Strackee 1983, eq. 8.
@@ -248,6 +259,29 @@ public:
         valid_ = valid_ && (taylor_ || ident_ || (omega_ > zero && isfinite(omega_)));
     }
 
+    /// The same setup in every lane of a packet type T, from a scalar sampler (batch sampling).
+    template <class U>
+    sr_sampler(const sr_sampler<U>& o, detail::broadcast_tag)
+        : v_(bcast_rect(o.v_), broadcast<T>(o.v_.p)), fixes_(o.fixes_) {
+        using detail::bcast;
+        v_.f.x0 = bcast<T>(o.v_.f.x0), v_.f.x1 = bcast<T>(o.v_.f.x1), v_.f.y0 = bcast<T>(o.v_.f.y0);
+        v_.f.y1 = bcast<T>(o.v_.f.y1), v_.f.h = bcast<T>(o.v_.f.h), v_.f.nf = broadcast<T>(o.v_.f.nf);
+        v_.f.valid = mask_t<T>(bool(o.v_.f.valid));
+        valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
+        taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
+        x0_ = bcast<T>(o.x0_), x1_ = bcast<T>(o.x1_), y0_ = bcast<T>(o.y0_), y1_ = bcast<T>(o.y1_);
+        h_ = bcast<T>(o.h_), h2_ = bcast<T>(o.h2_), lx_ = bcast<T>(o.lx_), ly_ = bcast<T>(o.ly_);
+        r00_ = bcast<T>(o.r00_), r01_ = bcast<T>(o.r01_), r10_ = bcast<T>(o.r10_), r11_ = bcast<T>(o.r11_);
+        a0_ = bcast<T>(o.a0_), c0_ = bcast<T>(o.c0_), a1_ = bcast<T>(o.a1_), c1_ = bcast<T>(o.c1_);
+        beta_ = detail::bcast_sc<T>(o.beta_), e0_ = detail::bcast_sc<T>(o.e0_);
+        e1_ = detail::bcast_sc<T>(o.e1_), half_ = detail::bcast_sc<T>(o.half_);
+        omega_ = bcast<T>(o.omega_), inv_omega_ = bcast<T>(o.inv_omega_), inv_area_ = bcast<T>(o.inv_area_);
+        k_ = bcast<T>(o.k_), ik_ = bcast<T>(o.ik_), lxo_ = bcast<T>(o.lxo_), lyo_ = bcast<T>(o.lyo_);
+        y0o_ = bcast<T>(o.y0o_), tol_x_ = bcast<T>(o.tol_x_), tol_y_ = bcast<T>(o.tol_y_);
+        textbook_S_ = bcast<T>(o.textbook_S_), tb_k_ = bcast<T>(o.tb_k_), tb_b0_ = bcast<T>(o.tb_b0_);
+        tb_b1_ = bcast<T>(o.tb_b1_), tb_n0_ = broadcast<T>(o.tb_n0_), tb_n2_ = broadcast<T>(o.tb_n2_);
+    }
+
     mask valid() const { return valid_; }
     /// The light seen from p (frame shared with the other samplers; used by sr_cosine.hpp).
     const detail::rect_view<T>& view() const { return v_; }
@@ -313,9 +347,38 @@ public:
         return detail::sanitize(r);
     }
 
-    /// Many samples for this one shading point (stratified use): the setup is shared.
+    /// Many samples for this one shading point (stratified use): the setup is shared. For float,
+    /// four samples at a time in SSE lanes, by the same code (results equal to sample(u[i])).
     void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const {
-        for (std::size_t i = 0; i < n; ++i) out[i] = sample(u[i]);
+        std::size_t i = 0;
+#ifdef RECTSAMPLE_HAS_PACK4
+        if constexpr (std::is_same<T, float>::value) {
+            if (fixes_ && n >= 4) {
+                using detail::f4;
+                const sr_sampler<f4> w(*this, detail::broadcast_tag{});
+                for (; i + 4 <= n; i += 4) {
+                    const vec2<f4> uu{f4(u[i].x, u[i + 1].x, u[i + 2].x, u[i + 3].x),
+                                      f4(u[i].y, u[i + 1].y, u[i + 2].y, u[i + 3].y)};
+                    const light_sample<f4> r = w.sample(uu);
+                    alignas(16) float t[13][4];
+                    const f4* src[13] = {&r.point.x, &r.point.y, &r.point.z, &r.wi.x, &r.wi.y, &r.wi.z,
+                                         &r.distance, &r.pdf, &r.uv.x, &r.uv.y};
+                    for (int c = 0; c < 10; ++c) _mm_store_ps(t[c], src[c]->v);
+                    const int valid = _mm_movemask_ps(r.valid.m);
+                    for (int k = 0; k < 4; ++k) {
+                        light_sample<float>& o = out[i + static_cast<std::size_t>(k)];
+                        o.point = {t[0][k], t[1][k], t[2][k]};
+                        o.wi = {t[3][k], t[4][k], t[5][k]};
+                        o.distance = t[6][k];
+                        o.pdf = t[7][k];
+                        o.uv = {t[8][k], t[9][k]};
+                        o.valid = ((valid >> k) & 1) != 0;
+                    }
+                }
+            }
+        }
+#endif
+        for (; i < n; ++i) out[i] = sample(u[i]);
     }
 
     /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
@@ -381,6 +444,13 @@ public:
     }
 
 private:
+    template <class U> friend class sr_sampler;
+    template <class U> static rect<T> bcast_rect(const detail::rect_view<U>& v) {
+        rect<T> r;
+        r.s = broadcast<T>(v.s), r.ux = broadcast<T>(v.ux), r.uy = broadcast<T>(v.uy);
+        r.n = broadcast<T>(v.f.nf), r.lx = T(v.lx), r.ly = T(v.ly);
+        return r;
+    }
     /// The hit is on the light up to the rounding of the hit itself, so that directions sampled on
     /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit
     /// amplifies by 1/cos(theta') = t/h (glancing directions).

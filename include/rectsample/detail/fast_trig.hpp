@@ -9,9 +9,9 @@
 //   cos(w) = Q(w^2), deg 5: max absolute error 2.2e-10 on [0, pi/2] (fit);
 //   atan(t) = t R(t^2), deg 7: max relative error 8.9e-8 on [0, 1] (fit).
 // All evaluated by Estrin's scheme (short dependency chains; x86-64-v2 has no FMA).
-// Evaluated in float, measured against long double over 1e7 points (scratch/trig_acc.cpp,
-// see docs/methods/sr.md): sin <= 1.5 ulp relative, cos <= 1.3e-7 absolute, atan2 <= 2 ulp
-// relative + 1.2e-7 absolute. Double and long double lanes call the standard library.
+// Evaluated in float (Estrin), measured against long double over 1e7 points each (docs/methods/
+// sr.md): sin <= 2.1e-7 relative (3.5 ulp), cos <= 1.1e-7 absolute, atan2 <= 3.2e-7 absolute and
+// relative; the sampler needs ~1e-5 (Omega scales u). Double and long double lanes call the standard library.
 #pragma once
 
 #include "../value.hpp"
