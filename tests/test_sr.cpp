@@ -462,9 +462,10 @@ TEST_CASE("sr: the batch entry point returns what sample(u) returns", "[sr]") {
         for (std::size_t i = 0; i < u.size(); ++i) {
             const light_sample<float> one = sf.sample(u[i]);
             REQUIRE(bool(out[i].valid) == bool(one.valid));
-            REQUIRE(out[i].pdf == one.pdf);
-            REQUIRE(out[i].uv.x == one.uv.x);
-            REQUIRE(out[i].uv.y == one.uv.y);
+            // equal up to FMA contraction of the scalar path (x86-64-v3)
+            REQUIRE(std::abs(out[i].pdf - one.pdf) <= 1e-5f * one.pdf);
+            REQUIRE(std::abs(out[i].uv.x - one.uv.x) <= 1e-5f);
+            REQUIRE(std::abs(out[i].uv.y - one.uv.y) <= 1e-5f);
             REQUIRE(std::abs(out[i].wi.x - one.wi.x) <= 1e-6f);
             REQUIRE(std::abs(out[i].point.y - one.point.y) <= 1e-6f * (1 + std::abs(one.point.y)));
         }
