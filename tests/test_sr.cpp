@@ -471,3 +471,21 @@ TEST_CASE("sr: the batch entry point returns what sample(u) returns", "[sr]") {
         }
     }
 }
+
+TEST_CASE("sr-cos: the batch entry point returns what sample(u) returns", "[sr]") {
+    rng r(11);
+    for (int k = 0; k < 100; ++k) {
+        const setup s = (k % 2) ? r.typical() : r.glancing(true, 1e-3);
+        const sr_cos_sampler<float> sc(rect_cast<float>(s.light), vec_cast<float>(s.p), vec_cast<float>(r.dir()));
+        std::vector<vec2<float>> u(70);
+        for (auto& x : u) x = {static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+        std::vector<light_sample<float>> out(u.size());
+        sc.sample(u.data(), out.data(), u.size());
+        for (std::size_t i = 0; i < u.size(); ++i) {
+            const light_sample<float> one = sc.sample(u[i]);
+            REQUIRE(bool(out[i].valid) == bool(one.valid));
+            REQUIRE(std::abs(out[i].pdf - one.pdf) <= 1e-5f * one.pdf);
+            REQUIRE(std::abs(out[i].uv.x - one.uv.x) <= 1e-5f);
+        }
+    }
+}

@@ -71,8 +71,21 @@ public:
         return detail::sanitize(r);
     }
 
+    /// Many samples for one shading point: the bilinear warps, then SR's batch entry point.
     void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const {
-        for (std::size_t i = 0; i < n; ++i) out[i] = sample(u[i]);
+        constexpr std::size_t chunk = 64;
+        vec2<T> w[chunk];
+        for (std::size_t i = 0; i < n; i += chunk) {
+            const std::size_t m = n - i < chunk ? n - i : chunk;
+            for (std::size_t k = 0; k < m; ++k) w[k] = warp(u[i + k]);
+            sr_.sample(w, out + i, m);
+            for (std::size_t k = 0; k < m; ++k) {
+                light_sample<T>& r = out[i + k];
+                r.pdf = r.pdf * density(w[k]);
+                r.valid = r.valid && valid_;
+                r = detail::sanitize(r);
+            }
+        }
     }
 
     /// Density of wi w.r.t. solid angle: SR's density times the bilinear density at SR's inverse.
