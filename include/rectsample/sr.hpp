@@ -117,25 +117,20 @@ struct broadcast_tag {};
 template <class T, class U> T bcast(const U& u) { return T(u); }
 template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T(u.s), T(u.c)}; }
 
-/// Half the solid angle of a spherical triangle with triple product `triple` (>= 0) and
-/// VOS denominator `den`, as (sin, cos): Van Oosterom & Strackee 1983, eq. 8.
-template <class T> sin_cos<T> half_angle(const T& triple, const T& den) {
-    const T r = root(triple * triple + den * den);
-    const T inv = lit<T>(1) / select<T>(r > lit<T>(0), r, lit<T>(1));
-    return {triple * inv, den * inv};
-}
-/// |a||b| + a.b without cancellation: |a x b|^2 / (|a||b| - a.b) when a.b < 0.
-template <class T> T norm_plus_dot(const T& nn, const T& d, const T& cross2) {
-    return select<T>(d >= lit<T>(0), nn + d, cross2 / vmax(nn - d, lit<T>(std::numeric_limits<scalar_t<T>>::min())));
-}
 /// VOS denominator of the triangle (corner_a, corner_b, +-e_x) for the strip beyond a light
 /// edge: X is the signed distance of the edge from the foot, away from the light (-x0 or x1),
 /// ra, rb the distances to its two corners, Ds = X^2 + h^2, bb = B0^2 B1^2, hyy = h^2 + y0 y1.
+/// Terms without cancellation: |a||b| + a.b = |a x b|^2 / (|a||b| - a.b) when a.b < 0, and for
+/// X < 0, (ra + X)(rb + X) = B0^2 B1^2 / ((ra - X)(rb - X)); one division either way.
 template <class T> T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
                               const T& bb, const T& y0y1) {
-    const T pos = norm_plus_dot(ra * rb, Ds + y0y1, ly * ly * Ds) + X * (ra + rb);
-    const T neg = bb / ((ra - X) * (rb - X)) + hyy;  // (ra - |X|)(rb - |X|) + h^2 + y0 y1, X < 0
-    return select<T>(X >= lit<T>(0), pos, neg);
+    const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
+    const mask_t<T> xpos = X >= lit<T>(0), dpos = d >= lit<T>(0);
+    const T num = select<T>(xpos, ly * ly * Ds, bb);
+    const T den = select<T>(xpos, select<T>(dpos, one, vmax(nn - d, lit<T>(std::numeric_limits<scalar_t<T>>::min()))),
+                            (ra - X) * (rb - X));
+    const T q = num / den;
+    return select<T>(xpos, select<T>(dpos, nn + d, q) + X * (ra + rb), q + hyy);
 }
 /// 1 + h_v and 1 - h_v (times r0 r1) for the second component at abscissa with D^2 = Ds:
 /// Urena eq. (9)-(10) rewritten as sums of positive terms. y0 + y1 >= 0 (the caller mirrors).
@@ -228,23 +223,32 @@ public:
         r01_ = detail::root(D0s + y1 * y1);
         r10_ = detail::root(D1s + y0 * y0);
         r11_ = detail::root(D1s + y1 * y1);
+        // Omega (one merged VOS atan2), then the half angles the map needs: beta_j, B, e0/2, e1/2,
+        // Omega/2 (normalisations sharing two divisions)
+        const detail::sin_cos<T> vos_raw =
+            detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
+        omega_ = lit<T>(2) * detail::atan2_upper(abs(vos_raw.s), vos_raw.c);
         const T B0s = h2 + y0 * y0, B1s = h2 + y1 * y1;
-        const T iB = one / detail::root(B0s * B1s);
         const T B0 = detail::root(B0s), B1 = detail::root(B1s);
+        const T y0y1 = y0 * y1, hyy = h2 + y0y1, bb = B0s * B1s;
+        const T N = h * ly_;  // triple product of each edge triangle
+        const T g0 = detail::edge_den(-x0, D0s, r00_, r01_, ly_, hyy, bb, y0y1);
+        const T g1 = detail::edge_den(x1, D1s, r10_, r11_, ly_, hyy, bb, y0y1);
+        const T rho0 = detail::root(N * N + g0 * g0), rho1 = detail::root(N * N + g1 * g1);
+        const T rhov = detail::root(vos_raw.s * vos_raw.s + vos_raw.c * vos_raw.c);
+        const T tiny = lit<T>(std::numeric_limits<scalar_t<T>>::min());
+        const T i01 = one / vmax(rho0 * rho1, tiny), ivB = one / vmax(rhov * B0 * B1, tiny);
+        const T iB = rhov * ivB;  // 1 / (B0 B1)
         a0_ = y0 * B1 * iB;
         c0_ = h * B1 * iB;
         a1_ = y1 * B0 * iB;
         c1_ = h * B0 * iB;
-        const T y0y1 = y0 * y1, hyy = h2 + y0y1, bb = B0s * B1s;
         beta_ = {h * ly_ * iB, hyy * iB};  // (sin, cos) of B = beta1 - beta0
-        const T N = h * ly_;                 // triple product of each edge triangle
-        e0_ = detail::half_angle(N, detail::edge_den(-x0, D0s, r00_, r01_, ly_, hyy, bb, y0y1));
-        e1_ = detail::half_angle(N, detail::edge_den(x1, D1s, r10_, r11_, ly_, hyy, bb, y0y1));
+        e0_ = {N * rho1 * i01, g0 * rho1 * i01};
+        e1_ = {N * rho0 * i01, g1 * rho0 * i01};
         // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
-        const detail::sin_cos<T> vos_raw =
-            detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
-        omega_ = lit<T>(2) * detail::atan2_upper(abs(vos_raw.s), vos_raw.c);
-        const detail::sin_cos<T> vos = detail::half_angle(vos_raw.s, vos_raw.c);
+        const T irv = B0 * B1 * ivB;  // 1 / rhov
+        const detail::sin_cos<T> vos{vos_raw.s * irv, vos_raw.c * irv};
         const detail::sin_cos<T> comp =
             detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_.s, -beta_.c}, e0_), e1_);
         half_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
@@ -445,6 +449,13 @@ public:
 
 private:
     template <class U> friend class sr_sampler;
+    /// The frame built in a local and copied: the out-of-line make_local_frame then never sees
+    /// this object's address, so the compiler may drop setup work a caller does not use (e.g.
+    /// the sampling constants when only pdf() is called).
+    static detail::rect_view<T> detached_view(const rect<T>& light, const vec3<T>& p) {
+        const detail::rect_view<T> v(light, p);
+        return detail::rect_view<T>(v);
+    }
     template <class U> static rect<T> bcast_rect(const detail::rect_view<U>& v) {
         rect<T> r;
         r.s = broadcast<T>(v.s), r.ux = broadcast<T>(v.ux), r.uy = broadcast<T>(v.uy);
