@@ -15,7 +15,7 @@
 //     x = h sin((theta_- - theta_+)/2) / (2 sqrt(S_+ S_- K_+ K_-)),
 // S_+- = sin(theta_+-/2), K_+- = cos(beta1 - theta_+-/2): half angles only, each computed
 // from the side where it is small, from one sincos of u Omega / 2 per sample. The second
-// component (Urena eq. 10: sin of the elevation uniform) is evaluated through 1 + h_v and
+// component (Urena's second step: the sine of the elevation uniform) is evaluated through 1 + h_v and
 // 1 - h_v, both sums of positive terms.
 #pragma once
 
@@ -133,7 +133,7 @@ template <class T> T edge_den(const T& X, const T& Ds, const T& ra, const T& rb,
     return select<T>(xpos, select<T>(dpos, nn + d, q) + X * (ra + rb), q + hyy);
 }
 /// 1 + h_v and 1 - h_v (times r0 r1) for the second component at abscissa with D^2 = Ds:
-/// Urena eq. (9)-(10) rewritten as sums of positive terms. y0 + y1 >= 0 (the caller mirrors).
+/// Urena et al.'s second component rewritten as sums of positive terms. y0 + y1 >= 0 (the caller mirrors).
 template <class T>
 struct elevation {
     T P0, Q1, DR;  ///< (1 + h0) r0 r1, (1 - h1) r0 r1, (h1 - h0) r0 r1
@@ -294,7 +294,7 @@ public:
     mask taylor_regime() const { return taylor_; }
     mask identity_regime() const { return ident_; }
 
-    /// Urena eqs. (6)-(10) (first component in half-angle form, see the file comment), or the
+    /// Urena et al. 2013 (first component, eqs. 6-8 as cited by the memo, in half-angle form), or the
     /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.
     light_sample<T> sample(const vec2<T>& u) const {
         if (!fixes_) return textbook_sample(u);
@@ -318,7 +318,7 @@ public:
         const T iW = one / Wt;
         const T x = clamp(X * iW, x0_, x1_);  // x itself (not x0 + a) keeps its precision near the foot
         const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
-        // second component, Urena eqs. (9)-(10), homogeneous; v and 1 - v in the mirrored frame
+        // second component (Urena et al.: sine of the elevation uniform), homogeneous; v and 1 - v mirrored
         const T Ds = X * X + h2_ * (Wt * Wt);  // (x^2 + h^2) Wt^2
         const T D = detail::root(Ds);
         const detail::elevation<T> el = detail::make_elevation(Ds, y0_ * Wt, y1_ * Wt, ly_ * Wt);

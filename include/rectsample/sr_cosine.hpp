@@ -1,7 +1,7 @@
 // rectsample/sr_cosine.hpp - spherical rectangles warped by the receiver's cosine ("sr-cos").
 //
 // Hart, Pharr, Mueller, Lopes, McGuire & Shirley, "Practical product sampling by fitting and
-// composing warps", EGSR 2020, sec. 4.1: a bilinear density on the unit square with the
+// composing warps", EGSR 2020 (bilinear warp): a bilinear density on the unit square with the
 // receiver's clamped cosines at the light's four corners as corner values, composed with the
 // spherical-rectangle map (sr.hpp). The pdf is exact: the bilinear density at the warped u
 // times the density of the SR map there (1/Omega, or the memo fallback's density).
@@ -17,7 +17,7 @@ namespace detail {
 /// horizon can cut the light; all four weights may be zero) and never divides by zero.
 constexpr long double sr_cos_floor = 0.01L;
 
-/// Sample the linear density proportional to lerp(x, a, b) on [0,1] (Hart et al. 2020, eq. 7).
+/// Sample the linear density proportional to lerp(x, a, b) on [0,1] (Hart et al. 2020, linear warp).
 template <class T> T sample_linear(const T& u, const T& a, const T& b) {
     const T l = a * a + u * (b * b - a * a);
     const T x = u * (a + b) / (a + root(vmax(l, lit<T>(0))));
@@ -62,7 +62,7 @@ public:
     mask valid() const { return valid_; }
     T solid_angle() const { return sr_.solid_angle(); }
 
-    /// Bilinear warp (Hart et al. 2020, eqs. 7-8: v from the marginal, then u given v), then SR.
+    /// Bilinear warp (Hart et al. 2020: v from the marginal, then u given v), then SR.
     light_sample<T> sample(const vec2<T>& u) const {
         const vec2<T> w = warp(u);
         light_sample<T> r = sr_.sample(w);
@@ -117,7 +117,7 @@ private:
         const T a = w00_ + v * (w01_ - w00_), b = w10_ + v * (w11_ - w10_);
         return {detail::sample_linear(u.x, a, b), v};
     }
-    /// Bilinear density on the unit square, 4 bilerp(u, v) / sum of the weights (Hart et al. eq. 6).
+    /// Bilinear density on the unit square, 4 bilerp(u, v) / sum of the weights (Hart et al. 2020).
     T density(const vec2<T>& w) const {
         const T a = w00_ + w.y * (w01_ - w00_), b = w10_ + w.y * (w11_ - w10_);
         return lit<T>(4) * (a + w.x * (b - a)) * inv_sum_;
