@@ -27,12 +27,6 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__GNUC__) || defined(__clang__)
-#define RECTSAMPLE_SR_INLINE inline __attribute__((always_inline))
-#else
-#define RECTSAMPLE_SR_INLINE inline
-#endif
-
 namespace rectsample {
 
 /// Thresholds of the memo's two fixes (values in the light's own geometry; see docs/methods/sr.md).
@@ -72,18 +66,18 @@ struct sr_params {
 };
 
 namespace detail {
-template <class T> sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
     return {a.s * b.c + a.c * b.s, a.c * b.c - a.s * b.s};
 }
-template <class T> sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
     return {a.s * b.c - a.c * b.s, a.c * b.c + a.s * b.s};
 }
-template <class T> sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
     return {select<T>(m, a.s, b.s), select<T>(m, a.c, b.c)};
 }
 /// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits;
 /// packets fall back to 1/m.
-template <class T> T inverse_power_of_two(const T& m) {
+template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
     if constexpr (std::is_same<T, float>::value) {
         std::uint32_t bits;
         std::memcpy(&bits, &m, sizeof bits);
@@ -113,6 +107,22 @@ template <class T> T inverse_power_of_two(const T& m) {
     }
 }
 
+/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field) get
+/// valid = false and zeros. x * 0 == 0 exactly when x is finite, so one comparison tests all.
+template <class T>
+RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s) {
+    const T z = lit<T>(0);
+    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z;
+    s.valid = s.valid && any == z && s.pdf > z;
+    const vec3<T> zero{z, z, z};
+    s.point = select(s.valid, s.point, zero);
+    s.wi = select(s.valid, s.wi, zero);
+    s.distance = select<T>(s.valid, s.distance, z);
+    s.pdf = select<T>(s.valid, s.pdf, z);
+    s.uv = select(s.valid, s.uv, vec2<T>{z, z});
+    return s;
+}
+
 struct broadcast_tag {};
 template <class T, class U> T bcast(const U& u) { return T(u); }
 template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T(u.s), T(u.c)}; }
@@ -122,7 +132,7 @@ template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T
 /// ra, rb the distances to its two corners, Ds = X^2 + h^2, bb = B0^2 B1^2, hyy = h^2 + y0 y1.
 /// Terms without cancellation: |a||b| + a.b = |a x b|^2 / (|a||b| - a.b) when a.b < 0, and for
 /// X < 0, (ra + X)(rb + X) = B0^2 B1^2 / ((ra - X)(rb - X)); one division either way.
-template <class T> T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
+template <class T> RECTSAMPLE_SR_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
                               const T& bb, const T& y0y1) {
     const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
     const mask_t<T> xpos = X >= lit<T>(0), dpos = d >= lit<T>(0);
@@ -139,7 +149,7 @@ struct elevation {
     T P0, Q1, DR;  ///< (1 + h0) r0 r1, (1 - h1) r0 r1, (h1 - h0) r0 r1
     T r0, r1;
 };
-template <class T> elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
+template <class T> RECTSAMPLE_SR_INLINE elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
     elevation<T> e;
     e.r0 = root(Ds + y0 * y0);
     e.r1 = root(Ds + y1 * y1);
@@ -163,7 +173,7 @@ template <class T> T elevation_diff(const T& ya, const T& ra, const T& yb, const
 /// Solid angle of the rectangle [xa, xb] x [y0, y1] at height h with corner distances
 /// r_a0, r_a1, r_b0, r_b1: merged Van Oosterom-Strackee, (sin, cos) of Omega/2 up to a common
 /// positive factor (accurate while Omega/2 <= pi/2; the angle itself is accurate up to 2 pi).
-template <class T> sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
                                               const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
     const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
     const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
@@ -348,7 +358,7 @@ public:
         r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
         r.uv = {a / lx_, b / ly_};
         r.valid = valid_;
-        return detail::sanitize(r);
+        return detail::finish(r);
     }
 
     /// Many samples for this one shading point (stratified use): the setup is shared. For float,
@@ -477,7 +487,7 @@ private:
 
     /// x(u) = X / W: the abscissa where the strip [x0, x] subtends u Omega (half-angle form of
     /// Urena eqs. 6-8, file comment), returned as {X, W} in a sin_cos pair.
-    detail::sin_cos<T> first_component(const T& u1) const {
+    RECTSAMPLE_SR_INLINE detail::sin_cos<T> first_component(const T& u1) const {
         using sc = detail::sin_cos<T>;
         const T half = lit<T>(0.5), zero = lit<T>(0), one = lit<T>(1);
         const mask_t<T> lo = u1 < half;
@@ -540,7 +550,7 @@ private:
         r.pdf = lit<T>(1) / textbook_S_;
         r.uv = {a / lx_, b / ly_};
         r.valid = valid_;
-        return detail::sanitize(r);
+        return detail::finish(r);
     }
     vec2<T> textbook_invert(const T& a, const T& b) const {
         using std::acos;

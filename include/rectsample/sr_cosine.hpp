@@ -68,7 +68,7 @@ public:
         light_sample<T> r = sr_.sample(w);
         r.pdf = r.pdf * density(w);
         r.valid = r.valid && valid_;
-        return detail::sanitize(r);
+        return detail::finish(r);
     }
 
     /// Many samples for one shading point: the bilinear warps, then SR's batch entry point.
@@ -83,7 +83,7 @@ public:
                 light_sample<T>& r = out[i + k];
                 r.pdf = r.pdf * density(w[k]);
                 r.valid = r.valid && valid_;
-                r = detail::sanitize(r);
+                r = detail::finish(r);
             }
         }
     }

@@ -21,6 +21,12 @@
 #include <emmintrin.h>
 #endif
 
+#if defined(__GNUC__) || defined(__clang__)
+#define RECTSAMPLE_SR_INLINE inline __attribute__((always_inline))
+#else
+#define RECTSAMPLE_SR_INLINE inline
+#endif
+
 namespace rectsample {
 namespace detail {
 
@@ -35,7 +41,7 @@ constexpr bool is_float_lane = std::is_same<scalar_t<T>, float>::value;
 /// Square root without the errno side path of std::sqrt (sqrtss/sqrtsd directly): the same
 /// correctly rounded result, and computations whose result is unused can be removed.
 template <class T>
-T root(const T& x) {
+RECTSAMPLE_SR_INLINE T root(const T& x) {
 #if defined(__SSE2__) || defined(_M_X64)
     if constexpr (std::is_same<T, float>::value) {
         return _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x)));
@@ -52,7 +58,7 @@ T root(const T& x) {
 
 /// sin and cos of w, w in [0, pi/2] (callers guarantee the range).
 template <class T>
-sin_cos<T> sincos_quadrant(const T& w) {
+RECTSAMPLE_SR_INLINE sin_cos<T> sincos_quadrant(const T& w) {
     if constexpr (is_float_lane<T>) {
         // Estrin's scheme: short dependency chains (x86-64-v2 has no FMA)
         const T z = w * w, z2 = z * z, z4 = z2 * z2;
@@ -71,7 +77,7 @@ sin_cos<T> sincos_quadrant(const T& w) {
 
 /// atan2(s, c) for s >= 0: the angle in [0, pi].
 template <class T>
-T atan2_upper(const T& s, const T& c) {
+RECTSAMPLE_SR_INLINE T atan2_upper(const T& s, const T& c) {
     if constexpr (is_float_lane<T>) {
         const T as = abs(s), ac = abs(c);
         const mask_t<T> steep = as > ac;

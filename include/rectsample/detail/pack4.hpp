@@ -44,6 +44,7 @@ struct f4 {
     friend mask4 operator>(const f4& a, const f4& b) { return mask4(_mm_cmpgt_ps(a.v, b.v)); }
     friend mask4 operator<=(const f4& a, const f4& b) { return mask4(_mm_cmple_ps(a.v, b.v)); }
     friend mask4 operator>=(const f4& a, const f4& b) { return mask4(_mm_cmpge_ps(a.v, b.v)); }
+    friend mask4 operator==(const f4& a, const f4& b) { return mask4(_mm_cmpeq_ps(a.v, b.v)); }
     friend f4 sqrt(const f4& a) { return f4(_mm_sqrt_ps(a.v)); }
     friend f4 abs(const f4& a) { return f4(_mm_andnot_ps(_mm_set1_ps(-0.0f), a.v)); }
     friend mask4 isfinite(const f4& a) {  // x * 0 is 0 unless x is NaN or infinite
