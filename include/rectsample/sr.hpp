@@ -414,7 +414,8 @@ public:
 
     /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> hit = v_.hit(wi);
+        const foot_hit fh = wide_hit(wi);
+        const detail::plane_hit<T>& hit = fh.hit;
         light_inverse<T> r;
         r.valid = inside(hit);
         const T zero = lit<T>(0), one = lit<T>(1), top = lit<T>(one_minus_epsilon<T>());
@@ -422,22 +423,33 @@ public:
             r.u = textbook_invert(clamp(hit.a, zero, lx_), clamp(hit.b, zero, ly_));
         } else {
             const T a = clamp(hit.a * k_, zero, lx_), b = clamp(hit.b * k_, zero, ly_);
-            const T x = x0_ + a;
+            const T x = clamp(fh.x * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
             const T Ds = x * x + h2_;
-            const T yo = y0o_ + b;
+            const T yo = clamp(fh.y * k_, y0o_, y0o_ + ly_);
             // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
             T u1 = a / lx_;
             const mask_t<T> sr = r.valid && !taylor_ && !ident_;
             const T rx0 = detail::root(Ds + y0_ * y0_), rx1 = detail::root(Ds + y1_ * y1_);
             if (any_of<T>(sr)) {
-                const T al = a, ar = lx_ - a;
-                const detail::sin_cos<T> L =
-                    detail::rect_half_angle(x0_, x, y0_, y1_, h2_, r00_, r01_, rx0, rx1, h_ * al * ly_);
-                const detail::sin_cos<T> R =
-                    detail::rect_half_angle(x, x1_, y0_, y1_, h2_, rx0, rx1, r10_, r11_, h_ * ar * ly_);
-                const mask_t<T> left = al <= ar;
-                const T w = lit<T>(2) * detail::atan2_upper(abs(select<T>(left, L.s, R.s)), select<T>(left, L.c, R.c));
-                u1 = select<T>(sr, select<T>(left, w * inv_omega_, one - w * inv_omega_), u1);
+                // in the wide type: near the foot at grazing heights the strip's dot products
+                // (x0 x + y0^2 + h^2) would lose x in float, and du/dx ~ 1/h there
+                using VT = value_traits<T>;
+                using W = wide_t<T>;
+                const auto wd = [](const T& v) { return VT::widen(v); };
+                const W xw = wd(x), x0w = wd(x0_), x1w = wd(x1_), y0w = wd(y0_), y1w = wd(y1_), hw = wd(h_);
+                const W h2w = hw * hw, Dsw = xw * xw + h2w;
+                const W rx0w = sqrt(Dsw + y0w * y0w), rx1w = sqrt(Dsw + y1w * y1w);
+                const W lyw = wd(ly_), alw = xw - x0w, arw = x1w - xw;
+                const detail::sin_cos<W> L = detail::rect_half_angle(x0w, xw, y0w, y1w, h2w, wd(r00_), wd(r01_), rx0w,
+                                                                     rx1w, hw * alw * lyw);
+                const detail::sin_cos<W> R = detail::rect_half_angle(xw, x1w, y0w, y1w, h2w, rx0w, rx1w, wd(r10_),
+                                                                     wd(r11_), hw * arw * lyw);
+                const auto left = alw <= arw;
+                using WT = value_traits<W>;
+                const W w = W(scalar_t<W>(2)) * detail::atan2_upper(abs(WT::select(left, L.s, R.s)), WT::select(left, L.c, R.c));
+                const T wn = VT::narrow(w) * inv_omega_;
+                const mask_t<T> leftn = a <= lx_ - a;
+                u1 = select<T>(sr, select<T>(leftn, wn, one - wn), u1);
             }
             // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
             const T y = select<T>(flip_, -yo, yo);
@@ -459,6 +471,37 @@ public:
 
 private:
     template <class U> friend class sr_sampler;
+    /// The ray/plane hit as the exact inverse of the forward geometry wi ~ x ux + y uy - h nf:
+    /// the dual basis of the stored frame (which is orthonormal only to the rounding of T) and
+    /// dot products in the wide type (double for float), so that a grazing float direction
+    /// keeps the precision it has (rect_view::hit takes cos from a float dot product).
+    struct foot_hit {
+        detail::plane_hit<T> hit;
+        T x, y;  ///< foot-relative coordinates of the hit (full precision near the foot)
+    };
+    foot_hit wide_hit(const vec3<T>& wi) const {
+        using VT = value_traits<T>;
+        using W = wide_t<T>;
+        auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };
+        const vec3<W> ux = w(v_.ux), uy = w(v_.uy), nf = w(v_.f.nf), d = w(wi);
+        const vec3<W> cx = cross(uy, nf), cy = cross(nf, ux), cz = cross(ux, uy);
+        const W det = dot(ux, cx);  // (x, y, -h) / dist = (cx.wi, cy.wi, cz.wi) / det
+        const W qx = dot(cx, d), qy = dot(cy, d), qz = -dot(cz, d);
+        const W one = W(scalar_t<W>(1)), zero = W(scalar_t<W>(0));
+        const auto front = qz * det > zero;
+        const W hw = VT::widen(select<T>(v_.f.valid, v_.f.h, lit<T>(1)));
+        const W iq = one / value_traits<W>::select(front, qz, one);
+        detail::plane_hit<T> r;
+        const W xw = hw * qx * iq, yw = hw * qy * iq;
+        r.a = VT::narrow(xw - VT::widen(v_.f.x0));
+        r.b = VT::narrow(yw - VT::widen(v_.f.y0));
+        const W len = sqrt(dot(d, d));
+        r.t = VT::narrow(hw * len * det * iq / abs(det));  // distance along wi to the plane
+        r.cos_light = select<T>(VT::narrow(value_traits<W>::select(front, one, zero)) > lit<T>(0), lit<T>(1), lit<T>(-1)) *
+                      abs(VT::narrow(qz / (det * len)));
+        r.inside = mask_t<T>(false);  // (inside() decides, with its tolerance)
+        return {r, VT::narrow(xw), VT::narrow(yw)};
+    }
     /// The frame built in a local and copied: the out-of-line make_local_frame then never sees
     /// this object's address, so the compiler may drop setup work a caller does not use (e.g.
     /// the sampling constants when only pdf() is called).
