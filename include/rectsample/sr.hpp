@@ -401,9 +401,10 @@ public:
         const mask_t<T> in = inside(hit);
         if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
         T pdf = inv_omega_;
-        if (any_of<T>(in && (taylor_ || ident_))) {
-            const T pa = hit.t * hit.t / (hit.cos_light * lxo_ * lyo_);
-            const T x = x0_ + clamp(hit.a * k_, lit<T>(0), lx_);
+        if (any_of<T>(in && (taylor_ || ident_))) {  // densities that depend on the hit: the precise one
+            const foot_hit fh = wide_hit(wi);
+            const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * lxo_ * lyo_);
+            const T x = clamp(fh.x * k_, x0_, x1_);
             const T Ds = x * x + h2_;
             const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
             const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
