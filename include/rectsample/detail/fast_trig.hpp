@@ -21,10 +21,14 @@
 #include <emmintrin.h>
 #endif
 
+// Forced inlining of the per-sample helpers: GCC's size heuristics otherwise leave some of them
+// out of line depending on what else the translation unit instantiates (measured: 2x swings).
+#ifndef RECTSAMPLE_SR_INLINE
 #if defined(__GNUC__) || defined(__clang__)
 #define RECTSAMPLE_SR_INLINE inline __attribute__((always_inline))
 #else
 #define RECTSAMPLE_SR_INLINE inline
+#endif
 #endif
 
 namespace rectsample {
