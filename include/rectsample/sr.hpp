@@ -308,16 +308,26 @@ public:
     /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.
     light_sample<T> sample(const vec2<T>& u) const {
         if (!fixes_) return textbook_sample(u);
+        const T one = lit<T>(1), zero = lit<T>(0), top = lit<T>(one_minus_epsilon<T>());
+        const vec2<T> uc{clamp(u.x, zero, top), clamp(u.y, zero, top)};
+        return sample_with_complement(uc, vec2<T>{one - uc.x, one - uc.y});
+    }
+
+    /// sample(u), with 1 - u given by the caller (computed in higher precision where u itself was
+    /// rounded, e.g. by a warp in front of this map, sr_cosine.hpp): near u = 1 the map is steep.
+    light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
+        if (!fixes_) return textbook_sample(u);
         const T one = lit<T>(1), zero = lit<T>(0);
         const T top = lit<T>(one_minus_epsilon<T>());
         const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
+        const T cu1 = clamp(cu.x, zero, one), cu2 = clamp(cu.y, zero, one);
         const mask_t<T> sr = valid_ && !taylor_ && !ident_;
         // First component (scaled units): Urena eqs. (6)-(8) as x = X / Wt, or the identity
         // (memo secs. 3.3/3.4, Wt = 1). The second component is computed on the homogeneous
         // (X, y Wt, h Wt), so that its square roots need not wait for the division by Wt.
         T X = x0_ + u1 * lx_, Wt = one;
         if (any_of<T>(sr)) {
-            const detail::sin_cos<T> fc = first_component(u1);  // (X, W)
+            const detail::sin_cos<T> fc = first_component(u1, cu1);  // (X, W)
             // bring (X, W) to magnitude ~1 (exactly, by a power of two, for scalars): the
             // products below have degree up to 6 and W alone can be 1e-7 at glancing angles
             const T sc = detail::inverse_power_of_two(vmax(abs(fc.s), fc.c));
@@ -332,7 +342,7 @@ public:
         const T Ds = X * X + h2_ * (Wt * Wt);  // (x^2 + h^2) Wt^2
         const T D = detail::root(Ds);
         const detail::elevation<T> el = detail::make_elevation(Ds, y0_ * Wt, y1_ * Wt, ly_ * Wt);
-        const T vlo = select<T>(flip_, one - u2, u2), vhi = select<T>(flip_, u2, one - u2);
+        const T vlo = select<T>(flip_, cu2, u2), vhi = select<T>(flip_, u2, cu2);
         const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
         const T G = detail::root(P * Q), M = D * el.r0 * el.r1;
         const T inv = one / (G * M);
@@ -363,7 +373,10 @@ public:
 
     /// Many samples for this one shading point (stratified use): the setup is shared. For float,
     /// four samples at a time in SSE lanes, by the same code (results equal to sample(u[i])).
-    void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const {
+    void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const { sample_batch(u, nullptr, out, n); }
+
+    /// The batch with 1 - u given by the caller (may be null: then computed from u).
+    void sample_batch(const vec2<T>* u, const vec2<T>* cu, light_sample<T>* out, std::size_t n) const {
         std::size_t i = 0;
 #ifdef RECTSAMPLE_HAS_PACK4
         if constexpr (std::is_same<T, float>::value) {
@@ -371,9 +384,13 @@ public:
                 using detail::f4;
                 const sr_sampler<f4> w(*this, detail::broadcast_tag{});
                 for (; i + 4 <= n; i += 4) {
-                    const vec2<f4> uu{f4(u[i].x, u[i + 1].x, u[i + 2].x, u[i + 3].x),
-                                      f4(u[i].y, u[i + 1].y, u[i + 2].y, u[i + 3].y)};
-                    const light_sample<f4> r = w.sample(uu);
+                    const f4 top(one_minus_epsilon<float>()), z(0.0f), f1(1.0f);
+                    const vec2<f4> uu{clamp(f4(u[i].x, u[i + 1].x, u[i + 2].x, u[i + 3].x), z, top),
+                                      clamp(f4(u[i].y, u[i + 1].y, u[i + 2].y, u[i + 3].y), z, top)};
+                    const vec2<f4> cc = cu ? vec2<f4>{f4(cu[i].x, cu[i + 1].x, cu[i + 2].x, cu[i + 3].x),
+                                                      f4(cu[i].y, cu[i + 1].y, cu[i + 2].y, cu[i + 3].y)}
+                                           : vec2<f4>{f1 - uu.x, f1 - uu.y};
+                    const light_sample<f4> r = w.sample_with_complement(uu, cc);
                     alignas(16) float t[13][4];
                     const f4* src[13] = {&r.point.x, &r.point.y, &r.point.z, &r.wi.x, &r.wi.y, &r.wi.z,
                                          &r.distance, &r.pdf, &r.uv.x, &r.uv.y};
@@ -392,7 +409,7 @@ public:
             }
         }
 #endif
-        for (; i < n; ++i) out[i] = sample(u[i]);
+        for (; i < n; ++i) out[i] = cu ? sample_with_complement(u[i], cu[i]) : sample(u[i]);
     }
 
     /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
@@ -531,11 +548,11 @@ private:
 
     /// x(u) = X / W: the abscissa where the strip [x0, x] subtends u Omega (half-angle form of
     /// Urena eqs. 6-8, file comment), returned as {X, W} in a sin_cos pair.
-    RECTSAMPLE_SR_INLINE detail::sin_cos<T> first_component(const T& u1) const {
+    RECTSAMPLE_SR_INLINE detail::sin_cos<T> first_component(const T& u1, const T& cu1) const {
         using sc = detail::sin_cos<T>;
-        const T half = lit<T>(0.5), zero = lit<T>(0), one = lit<T>(1);
+        const T half = lit<T>(0.5), zero = lit<T>(0);
         const mask_t<T> lo = u1 < half;
-        const sc w = detail::sincos_quadrant(select<T>(lo, u1, one - u1) * (omega_ * half));
+        const sc w = detail::sincos_quadrant(select<T>(lo, u1, cu1) * (omega_ * half));
         const sc o = detail::sc_sub(half_, w);      // Omega/2 minus the directly computed part
         const sc L = detail::sc_select(lo, w, o);   // u Omega / 2
         const sc R = detail::sc_select(lo, o, w);   // (1 - u) Omega / 2

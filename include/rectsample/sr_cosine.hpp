@@ -23,6 +23,13 @@ template <class T> T sample_linear(const T& u, const T& a, const T& b) {
     const T x = u * (a + b) / (a + root(vmax(l, lit<T>(0))));
     return clamp(x, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
 }
+/// The same, in the wide type, unclamped (x in [0, 1]; the caller narrows x and 1 - x).
+template <class W> W sample_linear_wide(const W& u, const W& a, const W& b) {
+    const W zero = W(scalar_t<W>(0));
+    const W l = a * a + u * (b * b - a * a);
+    const W x = u * (a + b) / (a + sqrt(value_traits<W>::select(l > zero, l, zero)));
+    return value_traits<W>::select(x < zero, zero, value_traits<W>::select(x > W(scalar_t<W>(1)), W(scalar_t<W>(1)), x));
+}
 /// Its inverse: the CDF, x (a (2 - x) + b x) / (a + b).
 template <class T> T invert_linear(const T& x, const T& a, const T& b) {
     return x * (a * (lit<T>(2) - x) + b * x) / (a + b);
@@ -64,8 +71,9 @@ public:
 
     /// Bilinear warp (Hart et al. 2020: v from the marginal, then u given v), then SR.
     light_sample<T> sample(const vec2<T>& u) const {
-        const vec2<T> w = warp(u);
-        light_sample<T> r = sr_.sample(w);
+        vec2<T> w, cw;
+        warp(u, w, cw);
+        light_sample<T> r = sr_.sample_with_complement(w, cw);
         r.pdf = r.pdf * density(w);
         r.valid = r.valid && valid_;
         return detail::finish(r);
@@ -74,11 +82,11 @@ public:
     /// Many samples for one shading point: the bilinear warps, then SR's batch entry point.
     void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const {
         constexpr std::size_t chunk = 64;
-        vec2<T> w[chunk];
+        vec2<T> w[chunk], cw[chunk];
         for (std::size_t i = 0; i < n; i += chunk) {
             const std::size_t m = n - i < chunk ? n - i : chunk;
-            for (std::size_t k = 0; k < m; ++k) w[k] = warp(u[i + k]);
-            sr_.sample(w, out + i, m);
+            for (std::size_t k = 0; k < m; ++k) warp(u[i + k], w[k], cw[k]);
+            sr_.sample_batch(w, cw, out + i, m);
             for (std::size_t k = 0; k < m; ++k) {
                 light_sample<T>& r = out[i + k];
                 r.pdf = r.pdf * density(w[k]);
@@ -112,10 +120,20 @@ public:
     T weight(int i) const { return i == 0 ? w00_ : i == 1 ? w10_ : i == 2 ? w01_ : w11_; }
 
 private:
-    vec2<T> warp(const vec2<T>& u) const {
-        const T v = detail::sample_linear(u.y, w00_ + w10_, w01_ + w11_);
-        const T a = w00_ + v * (w01_ - w00_), b = w10_ + v * (w11_ - w10_);
-        return {detail::sample_linear(u.x, a, b), v};
+    /// The warped u and 1 - u, computed in the wide type: the SR map behind is steep near its
+    /// edges at grazing incidence, so 1 - u must not come from a u rounded to T.
+    void warp(const vec2<T>& u, vec2<T>& w, vec2<T>& cw) const {
+        using VT = value_traits<T>;
+        using W = wide_t<T>;
+        const W one = W(scalar_t<W>(1));
+        const W uy = VT::widen(clamp(u.y, lit<T>(0), lit<T>(one_minus_epsilon<T>())));
+        const W ux = VT::widen(clamp(u.x, lit<T>(0), lit<T>(one_minus_epsilon<T>())));
+        const W a0 = VT::widen(w00_), a1 = VT::widen(w10_), b0 = VT::widen(w01_), b1 = VT::widen(w11_);
+        const W v = detail::sample_linear_wide(uy, a0 + a1, b0 + b1);
+        const W a = a0 + v * (b0 - a0), b = a1 + v * (b1 - a1);
+        const W x = detail::sample_linear_wide(ux, a, b);
+        w = {VT::narrow(x), VT::narrow(v)};
+        cw = {VT::narrow(one - x), VT::narrow(one - v)};
     }
     /// Bilinear density on the unit square, 4 bilerp(u, v) / sum of the weights (Hart et al. 2020).
     T density(const vec2<T>& w) const {
