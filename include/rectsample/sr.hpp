@@ -315,7 +315,7 @@ public:
 
     /// sample(u), with 1 - u given by the caller (computed in higher precision where u itself was
     /// rounded, e.g. by a warp in front of this map, sr_cosine.hpp): near u = 1 the map is steep.
-    light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
+    RECTSAMPLE_SR_INLINE light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
         if (!fixes_) return textbook_sample(u);
         const T one = lit<T>(1), zero = lit<T>(0);
         const T top = lit<T>(one_minus_epsilon<T>());
