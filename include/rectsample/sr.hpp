@@ -1,0 +1,642 @@
+// rectsample/sr.hpp - spherical rectangles: exact, invertible solid-angle sampling of a rectangle.
+//
+// Urena, Fajardo & King, "An area-preserving parametrization for spherical rectangles",
+// CGF 32(4) 2013 (EGSR): u in [0,1)^2 -> direction, uniform in solid angle over the
+// rectangle seen from p; with the two numerical fixes of Pekelis & Hery, Pixar Tech Memo
+// 14-01 (2014), secs. 3.3 and 3.4, each reporting the exact density of its own map.
+//
+// The map is Urena's, evaluated in a cancellation-free form (docs/methods/sr.md):
+// in the light's frame (foot-relative extents [x0,x1] x [y0,y1], height h), the first
+// component splits the solid angle at a line x = const. With e0 and e1 the solid angles of
+// the strips of the light's plane beyond its left and right edges and B = beta1 - beta0
+// (beta_j = atan(y_j / h)), the strips (-inf, x] and [x, inf) subtend
+//     theta_- = e0 + u Omega,   theta_+ = e1 + (1 - u) Omega,   theta_- + theta_+ = 2 B,
+// and Urena's eqs. (6)-(8) become
+//     x = h sin((theta_- - theta_+)/2) / (2 sqrt(S_+ S_- K_+ K_-)),
+// S_+- = sin(theta_+-/2), K_+- = cos(beta1 - theta_+-/2): half angles only, each computed
+// from the side where it is small, from one sincos of u Omega / 2 per sample. The second
+// component (Urena's second step: the sine of the elevation uniform) is evaluated through 1 + h_v and
+// 1 - h_v, both sums of positive terms.
+#pragma once
+
+#include "area.hpp"
+#include "detail/fast_trig.hpp"
+#include "detail/pack4.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+namespace rectsample {
+
+/// Thresholds of the memo's two fixes (values in the light's own geometry; see docs/methods/sr.md).
+struct sr_params {
+    bool fixes = true;          ///< false: "sr-nofix", the textbook Urena map with neither fix (memo's "Mdist 4")
+    double small_angle = 1e-9;  ///< sec. 3.3: Omega below this -> first component is the identity (x uniform)
+    double taylor = 2e-3;       ///< sec. 3.4: half-diagonal / distance below this -> area sampling, pdf d^2/(cos th' A)
+
+    /// Thresholds measured for the precision S (float, double, long double).
+    template <class S>
+    static sr_params defaults() {
+        sr_params p;
+        // measured with scratch/thresh.cpp (docs/methods/sr.md): the float map stays within 1e-3
+        // of the exact one down to Omega = 1e-10 and to half-diagonal/distance = 1e-3; the double
+        // map showed no error down to Omega = 1e-16 and ratio 1e-8 (thresholds one to two decades
+        // inside the measured safe range)
+        if (std::is_same<S, float>::value) {
+            p.small_angle = 1e-9;
+            p.taylor = 2e-3;
+        } else if (std::is_same<S, double>::value) {
+            p.small_angle = 1e-18;
+            p.taylor = 1e-6;
+        } else {
+            p.small_angle = 1e-22;
+            p.taylor = 1e-8;
+        }
+        return p;
+    }
+    /// Both fixes off: Urena's textbook map, for showing what the fixes do.
+    static sr_params nofix() {
+        sr_params p;
+        p.fixes = false;
+        p.small_angle = 0;
+        p.taylor = 0;
+        return p;
+    }
+};
+
+namespace detail {
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
+    return {a.s * b.c + a.c * b.s, a.c * b.c - a.s * b.s};
+}
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
+    return {a.s * b.c - a.c * b.s, a.c * b.c + a.s * b.s};
+}
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
+    return {select<T>(m, a.s, b.s), select<T>(m, a.c, b.c)};
+}
+/// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits;
+/// packets fall back to 1/m.
+template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
+    if constexpr (std::is_same<T, float>::value) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &m, sizeof bits);
+        std::uint32_t e = (bits >> 23) & 0xffu;
+        e = e > 253u ? 253u : e;
+        const std::uint32_t kb = (254u - e) << 23;
+        float k;
+        std::memcpy(&k, &kb, sizeof k);
+        return k;
+    } else if constexpr (std::is_same<T, double>::value) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &m, sizeof bits);
+        std::uint64_t e = (bits >> 52) & 0x7ffu;
+        e = e > 2045u ? 2045u : e;
+        const std::uint64_t kb = (2046u - e) << 52;
+        double k;
+        std::memcpy(&k, &kb, sizeof k);
+        return k;
+    }
+#ifdef RECTSAMPLE_HAS_PACK4
+    else if constexpr (std::is_same<T, f4>::value) {
+        return inverse_power_of_two_f4(m);
+    }
+#endif
+    else {
+        return lit<T>(1) / m;
+    }
+}
+
+/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field) get
+/// valid = false and zeros. x * 0 == 0 exactly when x is finite, so one comparison tests all.
+template <class T>
+RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s) {
+    const T z = lit<T>(0);
+    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z;
+    s.valid = s.valid && any == z && s.pdf > z;
+    const vec3<T> zero{z, z, z};
+    s.point = select(s.valid, s.point, zero);
+    s.wi = select(s.valid, s.wi, zero);
+    s.distance = select<T>(s.valid, s.distance, z);
+    s.pdf = select<T>(s.valid, s.pdf, z);
+    s.uv = select(s.valid, s.uv, vec2<T>{z, z});
+    return s;
+}
+
+struct broadcast_tag {};
+template <class T, class U> T bcast(const U& u) { return T(u); }
+template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T(u.s), T(u.c)}; }
+
+/// VOS denominator of the triangle (corner_a, corner_b, +-e_x) for the strip beyond a light
+/// edge: X is the signed distance of the edge from the foot, away from the light (-x0 or x1),
+/// ra, rb the distances to its two corners, Ds = X^2 + h^2, bb = B0^2 B1^2, hyy = h^2 + y0 y1.
+/// Terms without cancellation: |a||b| + a.b = |a x b|^2 / (|a||b| - a.b) when a.b < 0, and for
+/// X < 0, (ra + X)(rb + X) = B0^2 B1^2 / ((ra - X)(rb - X)); one division either way.
+template <class T> RECTSAMPLE_SR_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
+                              const T& bb, const T& y0y1) {
+    const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
+    const mask_t<T> xpos = X >= lit<T>(0), dpos = d >= lit<T>(0);
+    const T num = select<T>(xpos, ly * ly * Ds, bb);
+    const T den = select<T>(xpos, select<T>(dpos, one, vmax(nn - d, lit<T>(std::numeric_limits<scalar_t<T>>::min()))),
+                            (ra - X) * (rb - X));
+    const T q = num / den;
+    return select<T>(xpos, select<T>(dpos, nn + d, q) + X * (ra + rb), q + hyy);
+}
+/// 1 + h_v and 1 - h_v (times r0 r1) for the second component at abscissa with D^2 = Ds:
+/// Urena et al.'s second component rewritten as sums of positive terms. y0 + y1 >= 0 (the caller mirrors).
+template <class T>
+struct elevation {
+    T P0, Q1, DR;  ///< (1 + h0) r0 r1, (1 - h1) r0 r1, (h1 - h0) r0 r1
+    T r0, r1;
+};
+template <class T> RECTSAMPLE_SR_INLINE elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
+    elevation<T> e;
+    e.r0 = root(Ds + y0 * y0);
+    e.r1 = root(Ds + y1 * y1);
+    const mask_t<T> pos0 = y0 >= lit<T>(0);
+    const T den = select<T>(pos0, y1 * e.r0 + y0 * e.r1, e.r0 - y0);
+    const T r1y = e.r1 + y1;
+    const T inv = lit<T>(1) / (den * r1y);
+    const T inv_den = r1y * inv, inv_r1y = den * inv;
+    e.P0 = select<T>(pos0, (e.r0 + y0) * e.r1, Ds * e.r1 * inv_den);
+    e.DR = select<T>(pos0, Ds * ly * (y1 + y0) * inv_den, y1 * e.r0 - y0 * e.r1);
+    e.Q1 = Ds * e.r0 * inv_r1y;
+    return e;
+}
+/// h(ya) - h(yb) = ya/ra - yb/rb without cancellation, given dy = ya - yb >= 0 (Ds = D^2).
+template <class T> T elevation_diff(const T& ya, const T& ra, const T& yb, const T& rb, const T& dy, const T& Ds) {
+    const mask_t<T> same = ya * yb > lit<T>(0);
+    const T den = ya * rb + yb * ra;
+    const T same_v = Ds * dy * (ya + yb) / (select<T>(same, den, lit<T>(1)) * ra * rb);
+    return select<T>(same, same_v, ya / ra - yb / rb);
+}
+/// Solid angle of the rectangle [xa, xb] x [y0, y1] at height h with corner distances
+/// r_a0, r_a1, r_b0, r_b1: merged Van Oosterom-Strackee, (sin, cos) of Omega/2 up to a common
+/// positive factor (accurate while Omega/2 <= pi/2; the angle itself is accurate up to 2 pi).
+template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
+                                              const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
+    const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
+    const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
+    const T D1 = ra0 * rb0 * rb1 + d_a0b0 * rb1 + d_a0b1 * rb0 + d_b0b1 * ra0;
+    const T D2 = ra0 * rb1 * ra1 + d_a0b1 * ra1 + d_a0a1 * rb1 + d_b1a1 * ra0;
+    return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
+}
+}  // namespace detail
+
+template <class T>
+class sr_sampler {
+public:
+    using scalar = T;
+    using mask = mask_t<T>;
+
+    /// Per-shading-point setup: frame, corner distances, Omega and the half angles e0/2, e1/2, B.
+    RECTSAMPLE_SR_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
+        : v_(light, p), fixes_(prm.fixes) {
+        const T zero = lit<T>(0), one = lit<T>(1);
+        valid_ = v_.f.valid;
+        // harmless values in invalid lanes so that nothing below produces NaN
+        const T hf = select<T>(valid_, v_.f.h, one);
+        const T xa = select<T>(valid_, v_.f.x0, zero), xb = select<T>(valid_, v_.f.x1, one);
+        const T ya = select<T>(valid_, v_.f.y0, zero), yb = select<T>(valid_, v_.f.y1, one);
+        lxo_ = select<T>(valid_, v_.lx, one);
+        lyo_ = select<T>(valid_, v_.ly, one);
+        if (!fixes_) {
+            h_ = hf; x0_ = xa; x1_ = xb; lx_ = lxo_; ly_ = lyo_;
+            textbook_setup();
+            return;
+        }
+        // work in units of the setup's largest length (the map is scale-invariant): no overflow
+        // of the VOS products (degree 6) for huge or far lights, in float
+        const T xc = (xa + xb) * lit<T>(0.5), yc = (ya + yb) * lit<T>(0.5);
+        const T m = vmax(vmax(vmax(abs(xc), abs(yc)), vmax(hf, lxo_)), lyo_);
+        k_ = detail::inverse_power_of_two(m);  // exact scaling where the type allows it
+        ik_ = one / k_;
+        const T h = hf * k_, x0 = xa * k_, x1 = xb * k_;
+        lx_ = lxo_ * k_;
+        ly_ = lyo_ * k_;
+        flip_ = (ya + yb) < zero;  // mirror y so that y1 >= |y0| (the map is symmetric)
+        y0_ = select<T>(flip_, -yb, ya) * k_;
+        y1_ = select<T>(flip_, -ya, yb) * k_;
+        y0o_ = ya * k_;
+        h_ = h;
+        x0_ = x0;
+        x1_ = x1;
+        h2_ = h * h;
+        // tolerance of the inside test of pdf()/invert(): directions computed from points on the
+        // boundary must count as inside (rounding of the ray/plane hit, in light units)
+        const T eps8 = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon());
+        tol_x_ = eps8 * (abs(xa) + abs(xb) + hf);
+        tol_y_ = eps8 * (abs(ya) + abs(yb) + hf);
+        const T y0 = y0_, y1 = y1_, h2 = h2_;
+        const T D0s = x0 * x0 + h2, D1s = x1 * x1 + h2;
+        r00_ = detail::root(D0s + y0 * y0);
+        r01_ = detail::root(D0s + y1 * y1);
+        r10_ = detail::root(D1s + y0 * y0);
+        r11_ = detail::root(D1s + y1 * y1);
+        // Omega (one merged VOS atan2), then the half angles the map needs: beta_j, B, e0/2, e1/2,
+        // Omega/2 (normalisations sharing two divisions)
+        const detail::sin_cos<T> vos_raw =
+            detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
+        omega_ = lit<T>(2) * detail::atan2_upper(abs(vos_raw.s), vos_raw.c);
+        const T B0s = h2 + y0 * y0, B1s = h2 + y1 * y1;
+        const T B0 = detail::root(B0s), B1 = detail::root(B1s);
+        const T y0y1 = y0 * y1, hyy = h2 + y0y1, bb = B0s * B1s;
+        const T N = h * ly_;  // triple product of each edge triangle
+        const T g0 = detail::edge_den(-x0, D0s, r00_, r01_, ly_, hyy, bb, y0y1);
+        const T g1 = detail::edge_den(x1, D1s, r10_, r11_, ly_, hyy, bb, y0y1);
+        const T rho0 = detail::root(N * N + g0 * g0), rho1 = detail::root(N * N + g1 * g1);
+        const T rhov = detail::root(vos_raw.s * vos_raw.s + vos_raw.c * vos_raw.c);
+        const T tiny = lit<T>(std::numeric_limits<scalar_t<T>>::min());
+        const T i01 = one / vmax(rho0 * rho1, tiny), ivB = one / vmax(rhov * B0 * B1, tiny);
+        const T iB = rhov * ivB;  // 1 / (B0 B1)
+        a0_ = y0 * B1 * iB;
+        c0_ = h * B1 * iB;
+        a1_ = y1 * B0 * iB;
+        c1_ = h * B0 * iB;
+        beta_ = {h * ly_ * iB, hyy * iB};  // (sin, cos) of B = beta1 - beta0
+        e0_ = {N * rho1 * i01, g0 * rho1 * i01};
+        e1_ = {N * rho0 * i01, g1 * rho0 * i01};
+        // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
+        const T irv = B0 * B1 * ivB;  // 1 / rhov
+        const detail::sin_cos<T> vos{vos_raw.s * irv, vos_raw.c * irv};
+        const detail::sin_cos<T> comp =
+            detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_.s, -beta_.c}, e0_), e1_);
+        half_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
+        // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
+        const T xcs = xc * k_, ycs = yc * k_;
+        const T dc2 = xcs * xcs + ycs * ycs + h2;
+        const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
+        const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
+        taylor_ = valid_ && rad2 < tay * tay * dc2;
+        ident_ = valid_ && !taylor_ && !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle)));
+        inv_omega_ = one / select<T>(omega_ > zero, omega_, one);
+        valid_ = valid_ && (taylor_ || ident_ || (omega_ > zero && isfinite(omega_)));
+    }
+
+    /// The same setup in every lane of a packet type T, from a scalar sampler (batch sampling).
+    template <class U>
+    sr_sampler(const sr_sampler<U>& o, detail::broadcast_tag)
+        : v_(bcast_rect(o.v_), broadcast<T>(o.v_.p)), fixes_(o.fixes_) {
+        using detail::bcast;
+        v_.f.x0 = bcast<T>(o.v_.f.x0), v_.f.x1 = bcast<T>(o.v_.f.x1), v_.f.y0 = bcast<T>(o.v_.f.y0);
+        v_.f.y1 = bcast<T>(o.v_.f.y1), v_.f.h = bcast<T>(o.v_.f.h), v_.f.nf = broadcast<T>(o.v_.f.nf);
+        v_.f.valid = mask_t<T>(bool(o.v_.f.valid));
+        valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
+        taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
+        x0_ = bcast<T>(o.x0_), x1_ = bcast<T>(o.x1_), y0_ = bcast<T>(o.y0_), y1_ = bcast<T>(o.y1_);
+        h_ = bcast<T>(o.h_), h2_ = bcast<T>(o.h2_), lx_ = bcast<T>(o.lx_), ly_ = bcast<T>(o.ly_);
+        r00_ = bcast<T>(o.r00_), r01_ = bcast<T>(o.r01_), r10_ = bcast<T>(o.r10_), r11_ = bcast<T>(o.r11_);
+        a0_ = bcast<T>(o.a0_), c0_ = bcast<T>(o.c0_), a1_ = bcast<T>(o.a1_), c1_ = bcast<T>(o.c1_);
+        beta_ = detail::bcast_sc<T>(o.beta_), e0_ = detail::bcast_sc<T>(o.e0_);
+        e1_ = detail::bcast_sc<T>(o.e1_), half_ = detail::bcast_sc<T>(o.half_);
+        omega_ = bcast<T>(o.omega_), inv_omega_ = bcast<T>(o.inv_omega_), inv_area_ = bcast<T>(o.inv_area_);
+        k_ = bcast<T>(o.k_), ik_ = bcast<T>(o.ik_), lxo_ = bcast<T>(o.lxo_), lyo_ = bcast<T>(o.lyo_);
+        y0o_ = bcast<T>(o.y0o_), tol_x_ = bcast<T>(o.tol_x_), tol_y_ = bcast<T>(o.tol_y_);
+        textbook_S_ = bcast<T>(o.textbook_S_), tb_k_ = bcast<T>(o.tb_k_), tb_b0_ = bcast<T>(o.tb_b0_);
+        tb_b1_ = bcast<T>(o.tb_b1_), tb_n0_ = broadcast<T>(o.tb_n0_), tb_n2_ = broadcast<T>(o.tb_n2_);
+    }
+
+    mask valid() const { return valid_; }
+    /// The light seen from p (frame shared with the other samplers; used by sr_cosine.hpp).
+    const detail::rect_view<T>& view() const { return v_; }
+    T solid_angle() const { return select<T>(valid_, fixes_ ? omega_ : textbook_S_, lit<T>(0)); }
+    /// Which regime each lane is in (for tests and the stress tool): sec. 3.4 fallback, sec. 3.3 fix.
+    mask taylor_regime() const { return taylor_; }
+    mask identity_regime() const { return ident_; }
+
+    /// Urena et al. 2013 (first component, eqs. 6-8 as cited by the memo, in half-angle form), or the
+    /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.
+    light_sample<T> sample(const vec2<T>& u) const {
+        if (!fixes_) return textbook_sample(u);
+        const T one = lit<T>(1), zero = lit<T>(0), top = lit<T>(one_minus_epsilon<T>());
+        const vec2<T> uc{clamp(u.x, zero, top), clamp(u.y, zero, top)};
+        return sample_with_complement(uc, vec2<T>{one - uc.x, one - uc.y});
+    }
+
+    /// sample(u), with 1 - u given by the caller (computed in higher precision where u itself was
+    /// rounded, e.g. by a warp in front of this map, sr_cosine.hpp): near u = 1 the map is steep.
+    RECTSAMPLE_SR_INLINE light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
+        if (!fixes_) return textbook_sample(u);
+        const T one = lit<T>(1), zero = lit<T>(0);
+        const T top = lit<T>(one_minus_epsilon<T>());
+        const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
+        const T cu1 = clamp(cu.x, zero, one), cu2 = clamp(cu.y, zero, one);
+        const mask_t<T> sr = valid_ && !taylor_ && !ident_;
+        // First component (scaled units): Urena eqs. (6)-(8) as x = X / Wt, or the identity
+        // (memo secs. 3.3/3.4, Wt = 1). The second component is computed on the homogeneous
+        // (X, y Wt, h Wt), so that its square roots need not wait for the division by Wt.
+        T X = x0_ + u1 * lx_, Wt = one;
+        if (any_of<T>(sr)) {
+            const detail::sin_cos<T> fc = first_component(u1, cu1);  // (X, W)
+            // bring (X, W) to magnitude ~1 (exactly, by a power of two, for scalars): the
+            // products below have degree up to 6 and W alone can be 1e-7 at glancing angles
+            const T sc = detail::inverse_power_of_two(vmax(abs(fc.s), fc.c));
+            X = select<T>(sr, fc.s * sc, X);
+            Wt = select<T>(sr, fc.c * sc, one);
+        }
+        X = clamp(X, x0_ * Wt, x1_ * Wt);
+        const T iW = one / Wt;
+        const T x = clamp(X * iW, x0_, x1_);  // x itself (not x0 + a) keeps its precision near the foot
+        const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
+        // second component (Urena et al.: sine of the elevation uniform), homogeneous; v and 1 - v mirrored
+        const T Ds = X * X + h2_ * (Wt * Wt);  // (x^2 + h^2) Wt^2
+        const T D = detail::root(Ds);
+        const detail::elevation<T> el = detail::make_elevation(Ds, y0_ * Wt, y1_ * Wt, ly_ * Wt);
+        const T vlo = select<T>(flip_, cu2, u2), vhi = select<T>(flip_, u2, cu2);
+        const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
+        const T G = detail::root(P * Q), M = D * el.r0 * el.r1;
+        const T inv = one / (G * M);
+        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv * iW;  // h_v D / sqrt(1 - h_v^2)
+        const T y_sr = select<T>(flip_, -ym, ym);
+        const T bt = u2 * ly_;  // sec. 3.4: uniform on the light
+        const T y = select<T>(taylor_, y0o_ + bt, clamp(y_sr, y0o_, y0o_ + ly_));
+        const T b = clamp(select<T>(taylor_, bt, y - y0o_), zero, ly_);
+
+        light_sample<T> r;
+        r.point = v_.s + v_.ux * (a * ik_) + v_.uy * (b * ik_);
+        T inv_d = G * G * inv * Wt, dist = M * M * inv * iW;
+        r.pdf = inv_omega_;
+        if (any_of<T>(ident_))  // sec. 3.3: D^2 / (lx h (h1 - h0)), the density of x uniform, h_v uniform
+            r.pdf = select<T>(ident_, Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR), r.pdf);
+        if (any_of<T>(taylor_)) {  // sec. 3.4: uniform on the light, d^2 / (cos th' A) = d^3 / (h A)
+            const T d2 = Ds + y * y, id = one / detail::root(d2);
+            inv_d = select<T>(taylor_, id, inv_d);
+            dist = select<T>(taylor_, d2 * id, dist);
+            r.pdf = select<T>(taylor_, dist * dist * dist / (h_ * lx_ * ly_), r.pdf);
+        }
+        r.distance = dist * ik_;
+        r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
+        r.uv = {a / lx_, b / ly_};
+        r.valid = valid_;
+        return detail::finish(r);
+    }
+
+    /// Many samples for this one shading point (stratified use): the setup is shared. For float,
+    /// four samples at a time in SSE lanes, by the same code (results equal to sample(u[i])).
+    void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const { sample_batch(u, nullptr, out, n); }
+
+    /// The batch with 1 - u given by the caller (may be null: then computed from u).
+    void sample_batch(const vec2<T>* u, const vec2<T>* cu, light_sample<T>* out, std::size_t n) const {
+        std::size_t i = 0;
+#ifdef RECTSAMPLE_HAS_PACK4
+        if constexpr (std::is_same<T, float>::value) {
+            if (fixes_ && n >= 4) {
+                using detail::f4;
+                const sr_sampler<f4> w(*this, detail::broadcast_tag{});
+                for (; i + 4 <= n; i += 4) {
+                    const f4 top(one_minus_epsilon<float>()), z(0.0f), f1(1.0f);
+                    const vec2<f4> uu{clamp(f4(u[i].x, u[i + 1].x, u[i + 2].x, u[i + 3].x), z, top),
+                                      clamp(f4(u[i].y, u[i + 1].y, u[i + 2].y, u[i + 3].y), z, top)};
+                    const vec2<f4> cc = cu ? vec2<f4>{f4(cu[i].x, cu[i + 1].x, cu[i + 2].x, cu[i + 3].x),
+                                                      f4(cu[i].y, cu[i + 1].y, cu[i + 2].y, cu[i + 3].y)}
+                                           : vec2<f4>{f1 - uu.x, f1 - uu.y};
+                    const light_sample<f4> r = w.sample_with_complement(uu, cc);
+                    alignas(16) float t[13][4];
+                    const f4* src[13] = {&r.point.x, &r.point.y, &r.point.z, &r.wi.x, &r.wi.y, &r.wi.z,
+                                         &r.distance, &r.pdf, &r.uv.x, &r.uv.y};
+                    for (int c = 0; c < 10; ++c) _mm_store_ps(t[c], src[c]->v);
+                    const int valid = _mm_movemask_ps(r.valid.m);
+                    for (int k = 0; k < 4; ++k) {
+                        light_sample<float>& o = out[i + static_cast<std::size_t>(k)];
+                        o.point = {t[0][k], t[1][k], t[2][k]};
+                        o.wi = {t[3][k], t[4][k], t[5][k]};
+                        o.distance = t[6][k];
+                        o.pdf = t[7][k];
+                        o.uv = {t[8][k], t[9][k]};
+                        o.valid = ((valid >> k) & 1) != 0;
+                    }
+                }
+            }
+        }
+#endif
+        for (; i < n; ++i) out[i] = cu ? sample_with_complement(u[i], cu[i]) : sample(u[i]);
+    }
+
+    /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
+    T pdf(const vec3<T>& wi) const {
+        const detail::plane_hit<T> hit = v_.hit(wi);
+        const mask_t<T> in = inside(hit);
+        if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
+        T pdf = inv_omega_;
+        if (any_of<T>(in && (taylor_ || ident_))) {  // densities that depend on the hit: the precise one
+            const foot_hit fh = wide_hit(wi);
+            const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * lxo_ * lyo_);
+            const T x = clamp(fh.x * k_, x0_, x1_);
+            const T Ds = x * x + h2_;
+            const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
+            const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
+            pdf = select<T>(taylor_, pa, select<T>(ident_, pi, pdf));
+        }
+        return select<T>(in && isfinite(pdf), pdf, lit<T>(0));
+    }
+
+    /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
+    light_inverse<T> invert(const vec3<T>& wi) const {
+        const foot_hit fh = wide_hit(wi);
+        const detail::plane_hit<T>& hit = fh.hit;
+        light_inverse<T> r;
+        r.valid = inside(hit);
+        const T zero = lit<T>(0), one = lit<T>(1), top = lit<T>(one_minus_epsilon<T>());
+        if (!fixes_) {
+            r.u = textbook_invert(clamp(hit.a, zero, lx_), clamp(hit.b, zero, ly_));
+        } else {
+            const T a = clamp(hit.a * k_, zero, lx_), b = clamp(hit.b * k_, zero, ly_);
+            const T x = clamp(fh.x * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
+            const T Ds = x * x + h2_;
+            const T yo = clamp(fh.y * k_, y0o_, y0o_ + ly_);
+            // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
+            T u1 = a / lx_;
+            const mask_t<T> sr = r.valid && !taylor_ && !ident_;
+            const T rx0 = detail::root(Ds + y0_ * y0_), rx1 = detail::root(Ds + y1_ * y1_);
+            if (any_of<T>(sr)) {
+                // in the wide type: near the foot at grazing heights the strip's dot products
+                // (x0 x + y0^2 + h^2) would lose x in float, and du/dx ~ 1/h there
+                using VT = value_traits<T>;
+                using W = wide_t<T>;
+                const auto wd = [](const T& v) { return VT::widen(v); };
+                const W xw = wd(x), x0w = wd(x0_), x1w = wd(x1_), y0w = wd(y0_), y1w = wd(y1_), hw = wd(h_);
+                const W h2w = hw * hw, Dsw = xw * xw + h2w;
+                const W rx0w = sqrt(Dsw + y0w * y0w), rx1w = sqrt(Dsw + y1w * y1w);
+                const W lyw = wd(ly_), alw = xw - x0w, arw = x1w - xw;
+                const detail::sin_cos<W> L = detail::rect_half_angle(x0w, xw, y0w, y1w, h2w, wd(r00_), wd(r01_), rx0w,
+                                                                     rx1w, hw * alw * lyw);
+                const detail::sin_cos<W> R = detail::rect_half_angle(xw, x1w, y0w, y1w, h2w, rx0w, rx1w, wd(r10_),
+                                                                     wd(r11_), hw * arw * lyw);
+                const auto left = alw <= arw;
+                using WT = value_traits<W>;
+                const W w = W(scalar_t<W>(2)) * detail::atan2_upper(abs(WT::select(left, L.s, R.s)), WT::select(left, L.c, R.c));
+                const T wn = VT::narrow(w) * inv_omega_;
+                const mask_t<T> leftn = a <= lx_ - a;
+                u1 = select<T>(sr, select<T>(leftn, wn, one - wn), u1);
+            }
+            // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
+            const T y = select<T>(flip_, -yo, yo);
+            const T bm = select<T>(flip_, ly_ - b, b);  // y - y0 in the mirrored frame
+            const T ry = detail::root(Ds + y * y);
+            const T lo = detail::elevation_diff(y, ry, y0_, rx0, bm, Ds);
+            const T hi = detail::elevation_diff(y1_, rx1, y, ry, ly_ - bm, Ds);
+            const T lo_o = select<T>(flip_, hi, lo), hi_o = select<T>(flip_, lo, hi);
+            const T tot = lo_o + hi_o;
+            const T itot = one / select<T>(tot > zero, tot, one);
+            T u2 = select<T>(lo_o <= hi_o, lo_o * itot, one - hi_o * itot);
+            u2 = select<T>(taylor_, b / ly_, u2);
+            r.u = {u1, u2};
+        }
+        r.u = {clamp(r.u.x, zero, top), clamp(r.u.y, zero, top)};
+        r.u = select(r.valid, r.u, vec2<T>{zero, zero});
+        return r;
+    }
+
+private:
+    template <class U> friend class sr_sampler;
+    /// The ray/plane hit as the exact inverse of the forward geometry wi ~ x ux + y uy - h nf:
+    /// the dual basis of the stored frame (which is orthonormal only to the rounding of T) and
+    /// dot products in the wide type (double for float), so that a grazing float direction
+    /// keeps the precision it has (rect_view::hit takes cos from a float dot product).
+    struct foot_hit {
+        detail::plane_hit<T> hit;
+        T x, y;  ///< foot-relative coordinates of the hit (full precision near the foot)
+    };
+    foot_hit wide_hit(const vec3<T>& wi) const {
+        using VT = value_traits<T>;
+        using W = wide_t<T>;
+        auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };
+        const vec3<W> ux = w(v_.ux), uy = w(v_.uy), nf = w(v_.f.nf), d = w(wi);
+        const vec3<W> cx = cross(uy, nf), cy = cross(nf, ux), cz = cross(ux, uy);
+        const W det = dot(ux, cx);  // (x, y, -h) / dist = (cx.wi, cy.wi, cz.wi) / det
+        const W qx = dot(cx, d), qy = dot(cy, d), qz = -dot(cz, d);
+        const W one = W(scalar_t<W>(1)), zero = W(scalar_t<W>(0));
+        const auto front = qz * det > zero;
+        const W hw = VT::widen(select<T>(v_.f.valid, v_.f.h, lit<T>(1)));
+        const W iq = one / value_traits<W>::select(front, qz, one);
+        detail::plane_hit<T> r;
+        const W xw = hw * qx * iq, yw = hw * qy * iq;
+        r.a = VT::narrow(xw - VT::widen(v_.f.x0));
+        r.b = VT::narrow(yw - VT::widen(v_.f.y0));
+        const W len = sqrt(dot(d, d));
+        r.t = VT::narrow(hw * len * det * iq / abs(det));  // distance along wi to the plane
+        r.cos_light = select<T>(VT::narrow(value_traits<W>::select(front, one, zero)) > lit<T>(0), lit<T>(1), lit<T>(-1)) *
+                      abs(VT::narrow(qz / (det * len)));
+        r.inside = mask_t<T>(false);  // (inside() decides, with its tolerance)
+        return {r, VT::narrow(xw), VT::narrow(yw)};
+    }
+    /// The frame built in a local and copied: the out-of-line make_local_frame then never sees
+    /// this object's address, so the compiler may drop setup work a caller does not use (e.g.
+    /// the sampling constants when only pdf() is called).
+    static detail::rect_view<T> detached_view(const rect<T>& light, const vec3<T>& p) {
+        const detail::rect_view<T> v(light, p);
+        return detail::rect_view<T>(v);
+    }
+    template <class U> static rect<T> bcast_rect(const detail::rect_view<U>& v) {
+        rect<T> r;
+        r.s = broadcast<T>(v.s), r.ux = broadcast<T>(v.ux), r.uy = broadcast<T>(v.uy);
+        r.n = broadcast<T>(v.f.nf), r.lx = T(v.lx), r.ly = T(v.ly);
+        return r;
+    }
+    /// The hit is on the light up to the rounding of the hit itself, so that directions sampled on
+    /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit
+    /// amplifies by 1/cos(theta') = t/h (glancing directions).
+    mask_t<T> inside(const detail::plane_hit<T>& hit) const {
+        // tolerance tol + 8 eps |coordinate| t / h, compared after multiplying through by h > 0
+        const T h = select<T>(v_.f.valid, v_.f.h, lit<T>(1));
+        const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t;
+        const T tx = tol_x_ * h + amp * abs(hit.a + v_.f.x0), ty = tol_y_ * h + amp * abs(hit.b + v_.f.y0);
+        const T ah = hit.a * h, bh = hit.b * h;
+        return valid_ && v_.f.valid && hit.cos_light > lit<T>(0) && isfinite(hit.t) && ah >= -tx &&
+               ah <= lxo_ * h + tx && bh >= -ty && bh <= lyo_ * h + ty;
+    }
+
+    /// x(u) = X / W: the abscissa where the strip [x0, x] subtends u Omega (half-angle form of
+    /// Urena eqs. 6-8, file comment), returned as {X, W} in a sin_cos pair.
+    RECTSAMPLE_SR_INLINE detail::sin_cos<T> first_component(const T& u1, const T& cu1) const {
+        using sc = detail::sin_cos<T>;
+        const T half = lit<T>(0.5), zero = lit<T>(0);
+        const mask_t<T> lo = u1 < half;
+        const sc w = detail::sincos_quadrant(select<T>(lo, u1, cu1) * (omega_ * half));
+        const sc o = detail::sc_sub(half_, w);      // Omega/2 minus the directly computed part
+        const sc L = detail::sc_select(lo, w, o);   // u Omega / 2
+        const sc R = detail::sc_select(lo, o, w);   // (1 - u) Omega / 2
+        const sc tm = detail::sc_add(e0_, L);       // theta_- / 2
+        const sc tp = detail::sc_add(e1_, R);       // theta_+ / 2
+        // sin(theta/2) past pi/2 from its complement: sin(B - theta_other/2)
+        const T Sm = select<T>(tm.c < zero, beta_.s * tp.c - beta_.c * tp.s, tm.s);
+        const T Sp = select<T>(tp.c < zero, beta_.s * tm.c - beta_.c * tm.s, tp.s);
+        // K = cos(beta1 - theta/2) = cos(beta0 + theta_other/2), whichever is a sum of positive terms
+        const T Kp = select<T>(tp.c >= zero, c1_ * tp.c + a1_ * Sp, c0_ * tm.c - a0_ * Sm);
+        const T Km = select<T>(tm.c >= zero, c1_ * tm.c + a1_ * Sm, c0_ * tp.c - a0_ * Sp);
+        const T num = Sm * tp.c - tm.c * Sp;  // sin(tau), tau = (theta_- - theta_+)/2
+        const T W = detail::root(lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero));
+        return {h_ * num, vmax(W, lit<T>(std::numeric_limits<scalar_t<T>>::min()))};  // x = X / W
+    }
+
+    // ---- sr-nofix: the textbook map (Urena et al. 2013, Algorithm 1), no fixes ----
+    void textbook_setup() {
+        const T z0 = -h_, y0 = v_.f.y0, y1 = v_.f.y1, x0 = x0_, x1 = x1_;
+        const T z2 = z0 * z0;
+        const vec3<T> n0 = vec3<T>{lit<T>(0), z0, -y0} / sqrt(z2 + y0 * y0);
+        const vec3<T> n1 = vec3<T>{-z0, lit<T>(0), x1} / sqrt(z2 + x1 * x1);
+        const vec3<T> n2 = vec3<T>{lit<T>(0), -z0, y1} / sqrt(z2 + y1 * y1);
+        const vec3<T> n3 = vec3<T>{z0, lit<T>(0), -x0} / sqrt(z2 + x0 * x0);
+        using std::acos;
+        const T g0 = acos(clamp(-dot(n0, n1), lit<T>(-1), lit<T>(1))), g1 = acos(clamp(-dot(n1, n2), lit<T>(-1), lit<T>(1)));
+        const T g2 = acos(clamp(-dot(n2, n3), lit<T>(-1), lit<T>(1))), g3 = acos(clamp(-dot(n3, n0), lit<T>(-1), lit<T>(1)));
+        tb_b0_ = n0.z;
+        tb_b1_ = n2.z;
+        tb_n0_ = n0;
+        tb_n2_ = n2;
+        tb_k_ = lit<T>(2 * 3.14159265358979323846L) - g2 - g3;
+        textbook_S_ = g0 + g1 - tb_k_;
+        taylor_ = mask_t<T>(false);
+        ident_ = mask_t<T>(false);
+        valid_ = valid_ && textbook_S_ > lit<T>(0);
+        inv_area_ = lit<T>(1) / (lx_ * ly_);
+    }
+    light_sample<T> textbook_sample(const vec2<T>& u) const {
+        const T z0 = -h_, y0 = v_.f.y0, y1 = v_.f.y1;
+        const T au = u.x * textbook_S_ + tb_k_;
+        const T fu = (cos(au) * tb_b0_ - tb_b1_) / sin(au);
+        T cu = lit<T>(1) / sqrt(fu * fu + tb_b0_ * tb_b0_);
+        cu = select<T>(fu > lit<T>(0), cu, -cu);
+        cu = clamp(cu, lit<T>(-1), lit<T>(1));
+        T xu = -(cu * z0) / sqrt(lit<T>(1) - cu * cu);
+        xu = clamp(xu, x0_, x1_);
+        const T d = sqrt(xu * xu + z0 * z0);
+        const T h0 = y0 / sqrt(d * d + y0 * y0), h1 = y1 / sqrt(d * d + y1 * y1);
+        const T hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
+        const T eps = lit<T>(std::numeric_limits<scalar_t<T>>::epsilon());
+        const T yv = select<T>(hv2 < lit<T>(1) - eps, hv * d / sqrt(lit<T>(1) - hv2), y1);
+        light_sample<T> r;
+        const T a = xu - x0_, b = yv - y0;
+        v_.geometry(a, b, xu, yv, r.point, r.wi, r.distance);
+        r.pdf = lit<T>(1) / textbook_S_;
+        r.uv = {a / lx_, b / ly_};
+        r.valid = valid_;
+        return detail::finish(r);
+    }
+    vec2<T> textbook_invert(const T& a, const T& b) const {
+        using std::acos;
+        const T z0 = -h_, xu = x0_ + a, yv = v_.f.y0 + b;
+        const vec3<T> m = vec3<T>{-z0, lit<T>(0), xu} / sqrt(z0 * z0 + xu * xu);
+        const T au = acos(clamp(-dot(tb_n0_, m), lit<T>(-1), lit<T>(1))) + acos(clamp(-dot(m, tb_n2_), lit<T>(-1), lit<T>(1)));
+        const T u1 = (au - tb_k_) / textbook_S_;  // au = u S + k: the angles at the moving edge
+        const T d = sqrt(xu * xu + z0 * z0);
+        const T y0 = v_.f.y0, y1 = v_.f.y1;
+        const T h0 = y0 / sqrt(d * d + y0 * y0), h1 = y1 / sqrt(d * d + y1 * y1), hv = yv / sqrt(d * d + yv * yv);
+        return {u1, (hv - h0) / (h1 - h0)};
+    }
+
+    detail::rect_view<T> v_;
+    bool fixes_;
+    mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
+    T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
+    T r00_{}, r01_{}, r10_{}, r11_{};
+    T a0_{}, c0_{}, a1_{}, c1_{};
+    detail::sin_cos<T> beta_{}, e0_{}, e1_{}, half_{};
+    T omega_{}, inv_omega_{}, inv_area_{};
+    T k_{}, ik_{}, lxo_{}, lyo_{}, y0o_{}, tol_x_{}, tol_y_{};
+    // textbook (sr-nofix)
+    T textbook_S_{}, tb_k_{}, tb_b0_{}, tb_b1_{};
+    vec3<T> tb_n0_{}, tb_n2_{};
+};
+
+}  // namespace rectsample
