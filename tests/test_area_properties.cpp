@@ -17,6 +17,7 @@ TEST_CASE("area sampling passes every property check (float)", "[area][propertie
     // any sampler (docs/methods/area.md has the measurement). Everything else is exact.
     expectations e;
     e.inverse_off_1e3 = 1.0;
+    e.pdf_dir_off_1e3 = 1.0;  // pdf(direction) of a float direction: the same limit (its cosine to the plane)
     require_properties<float>(area_adapter{}, e);
 }
 

@@ -13,6 +13,7 @@ namespace {
 expectations float_expectations() {
     expectations e;
     e.inverse_off_1e3 = 1.0;
+    e.pdf_dir_off_1e3 = 1.0;  // pdf(direction) of a float direction: the same limit (its cosine to the plane)
     return e;
 }
 }  // namespace

@@ -18,6 +18,9 @@ template <class F>
 bool with_method(std::string_view name, F&& f) {
     using namespace rectsample::testing;
     if (name == "area") return f(area_adapter{}), true;
+    if (name == "sr") return f(sr_adapter{}), true;
+    if (name == "sr-nofix") return f(sr_nofix_adapter{}), true;
+    if (name == "sr-cos") return f(sr_cos_adapter{}), true;
     if (name == "as") return f(as_adapter{}), true;
     if (name == "as-progressive") return f(as_progressive_adapter{}), true;
     if (name == "aa") return f(aa_adapter{}), true;
@@ -25,7 +28,9 @@ bool with_method(std::string_view name, F&& f) {
     return false;
 }
 
-inline std::vector<std::string> method_names() { return {"area", "aa", "aa-memo", "as", "as-progressive"}; }
+inline std::vector<std::string> method_names() {
+    return {"area", "aa", "aa-memo", "as", "as-progressive", "sr", "sr-nofix", "sr-cos"};
+}
 
 /// The nx x ny grid for n samples: nx the largest divisor of n not above sqrt(n).
 inline void grid_for(int n, int& nx, int& ny) {

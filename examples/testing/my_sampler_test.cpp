@@ -86,8 +86,11 @@ struct my_adapter {
 // --- the one line that runs every check on every stress category -------------------------------
 TEST_CASE("my renderer's quad light sampler passes rectsample's property suite", "[user-example]") {
     rs::testing::expectations e;
-    // Their pdf(direction) rebuilds the hit point from the direction in plain double; allow what
-    // that costs at grazing angles (rectsample's own samplers are held to 0).
+    // What the suite found in their code, accepted for now: pdf_quad rebuilds the hit from the
+    // direction in plain double and tests it strictly against the edges, so a direction sampled
+    // on an edge (u = 0 or the largest double below 1) gets pdf 0 about half the time (~1.5% of
+    // the suite's draws, which force such u on purpose). rectsample's own samplers are held to 0.
     e.pdf_dir_mismatch = 0.05;
+    e.pdf_dir_off_1e3 = 0.05;
     rs::testing::require_properties<double>(my_adapter{}, e);
 }

@@ -23,6 +23,8 @@
 #include "../aa.hpp"
 #include "../area.hpp"
 #include "../as.hpp"
+#include "../sr.hpp"
+#include "../sr_cosine.hpp"
 #include "../stratify.hpp"
 
 namespace rectsample::testing {
@@ -35,6 +37,31 @@ struct area_adapter {
     template <class Compute, class Target = Compute>
     area_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
         return area_sampler<Compute>(light, p);
+    }
+};
+
+/// Spherical rectangles (Urena et al. 2013) with the memo's fixes (or without: "sr-nofix").
+template <bool Fixes>
+struct sr_adapter_t {
+    static constexpr const char* name = Fixes ? "sr" : "sr-nofix";
+    static constexpr bool has_inverse = true;
+    static constexpr bool unbiased = true;
+    template <class Compute, class Target = Compute>
+    sr_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
+        return sr_sampler<Compute>(light, p, Fixes ? sr_params::defaults<Target>() : sr_params::nofix());
+    }
+};
+using sr_adapter = sr_adapter_t<true>;
+using sr_nofix_adapter = sr_adapter_t<false>;
+
+/// SR composed with the bilinear warp by the receiver's clamped cosines (Hart et al. 2020).
+struct sr_cos_adapter {
+    static constexpr const char* name = "sr-cos";
+    static constexpr bool has_inverse = true;
+    static constexpr bool unbiased = true;
+    template <class Compute, class Target = Compute>
+    sr_cos_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>& n) const {
+        return sr_cos_sampler<Compute>(light, p, n, sr_params::defaults<Target>());
     }
 };
 

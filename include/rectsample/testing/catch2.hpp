@@ -20,6 +20,7 @@ struct expectations {
     double map_off_1e3 = 0;       ///< point vs the long-double map, > 1e-3 of the light's size
     double inverse_off_1e3 = 0;   ///< round trip u -> wi -> u error > 1e-3 (when has_inverse)
     double pdf_dir_mismatch = 0;  ///< sample().pdf vs pdf(sample().wi) beyond rounding
+    double pdf_dir_off_1e3 = 0;   ///< ... by more than 1e-3
     double invalid_visible = 0;   ///< fraction of samples with no sample although the light is visible
     bool check_bias = true, check_chi2 = true;
 };
@@ -39,6 +40,7 @@ void require_properties(const Adapter& adapter, category cat, const expectations
     REQUIRE(static_cast<double>(r.pdf_off_1e2) <= e.pdf_off_1e2 * nv);
     REQUIRE(static_cast<double>(r.map_off_1e3) <= e.map_off_1e3 * nv);
     REQUIRE(static_cast<double>(r.pdf_dir_mismatch) <= e.pdf_dir_mismatch * nv);
+    REQUIRE(static_cast<double>(r.pdf_dir_off_1e3) <= e.pdf_dir_off_1e3 * nv);
     REQUIRE(static_cast<double>(r.invalid_visible) <= e.invalid_visible * static_cast<double>(r.samples));
     REQUIRE(static_cast<double>(r.inverse_off_1e3) <= e.inverse_off_1e3 * static_cast<double>(std::max<long long>(1, r.inverse_tested)));
     if (e.check_bias && Adapter::unbiased) {

@@ -47,6 +47,7 @@ struct stress_report {
     long long pdf_off_1e2 = 0;       ///< |pdf / density - 1| > 1e-2
     long long pdf_off_2x = 0;        ///< pdf off by more than 2x
     long long pdf_dir_mismatch = 0;  ///< sample().pdf != pdf(sample().wi) beyond rounding
+    long long pdf_dir_off_1e3 = 0;   ///< ... by more than 1e-3 relative (what MIS weights notice)
     long long map_off_1e3 = 0;       ///< point farther than 1e-3 of the light's size from the long-double map
     long long inverse_tested = 0, inverse_off_1e3 = 0;  ///< |invert(sample(u).wi) - u| > 1e-3 (or invalid)
     long long reference_invalid = 0; ///< the reference density could not be resolved to 1e-3 (not counted above)
@@ -251,12 +252,16 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
         const bool do_bias = ci < opt.bias_configs && visible && Adapter::unbiased;
         const int n = do_bias ? std::max(opt.samples, opt.bias_samples) : opt.samples;
         ld acc[3] = {0, 0, 0};
+        int n_uniform = 0;  // uniform (not forced) draws, which alone make up the unbiasedness estimate
         for (int k = 0; k < n; ++k) {
             vec2<T> u{uniform01<T>(g), uniform01<T>(g)};
+            bool forced = false;
             if (g.next_double() < opt.forced_u_fraction) {
                 const T v = (g.next_u32() & 1u) ? T(0) : one_minus_epsilon<T>();
                 ((g.next_u32() & 1u) ? u.x : u.y) = v;
+                forced = true;
             }
+            if (do_bias && !forced) ++n_uniform;  // an invalid draw counts as a zero estimate
             const bool full = k < opt.samples;  // the per-sample checks
             const auto ls = s.sample(u);
             if (full) ++rep.samples;
@@ -284,7 +289,7 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             // the integrand is evaluated at the sampled point projected onto the light, in long
             // double: rounding of the returned world point is not the sampler's density
             const vec3<ld> w = normalize((L.ux * (a + F.x0) + L.uy * (b + F.y0)) - F.nf * F.h);
-            if (do_bias) {
+            if (do_bias && !forced) {  // forced border draws are not uniform: not part of the estimate
                 const ld cl = std::max<ld>(0, -dot(w, F.nf)), cr = std::max<ld>(0, dot(w, nr));
                 acc[0] += 1 / pdf;
                 acc[1] += cl / pdf;
@@ -337,7 +342,9 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             // (2) pdf by direction; the tolerance follows the conditioning of the ray/plane hit
             const ld cos_l = std::max<ld>(F.h / length(x - p), std::numeric_limits<ld>::min());
             const ld pd = static_cast<ld>(s.pdf(ls.wi));
-            if (!(detail::rel_err(pd, pdf) <= 64 * detail::eps<T>() * (1 + 1 / cos_l))) ++rep.pdf_dir_mismatch;
+            const ld dir_err = detail::rel_err(pd, pdf);
+            if (!(dir_err <= 64 * detail::eps<T>() * (1 + 1 / cos_l))) ++rep.pdf_dir_mismatch;
+            if (!(dir_err <= 1e-3L)) ++rep.pdf_dir_off_1e3;
             // (6) round trip
             if constexpr (Adapter::has_inverse) {
                 ++rep.inverse_tested;
@@ -395,7 +402,7 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
                 return val * val / q * jac;
             };
             const quadrature_result m2 = integrate_rectangle(integrand, xs, ys, 1e-7L, 0, 1500);
-            const bias_verdict v = bias_test(acc[f] / n, exact[f], m2.value + m2.error, 2 * sup, n, rho);
+            const bias_verdict v = bias_test(acc[f] / n_uniform, exact[f], m2.value + m2.error, 2 * sup, n_uniform, rho);
             rep.max_abs_z = std::max(rep.max_abs_z, std::abs(v.z));
             if (v.flagged) (f == 0 ? rep.bias_flags_solid_angle : f == 1 ? rep.bias_flags_cosine : rep.bias_flags_irradiance)++;
         }
@@ -451,6 +458,7 @@ inline std::string format_table(const stress_report* reports, std::size_t count)
     row("pdf vs density > 2x", [&](const R& r) { return pct(r.pdf_off_2x, r.valid_samples); });
     row("point vs exact map > 1e-3", [&](const R& r) { return pct(r.map_off_1e3, r.valid_samples); });
     row("pdf(sample) != pdf(direction)", [&](const R& r) { return pct(r.pdf_dir_mismatch, r.valid_samples); });
+    row("pdf(sample) vs pdf(direction) > 1e-3", [&](const R& r) { return pct(r.pdf_dir_off_1e3, r.valid_samples); });
     row("inverse round trip > 1e-3", [&](const R& r) { return pct(r.inverse_off_1e3, r.inverse_tested); });
     row("reference not evaluable", [&](const R& r) { return pct(r.reference_invalid, r.valid_samples); });
     row("biased (z>4, tail p<6e-5): Omega / cos / E", [](const R& r) {
@@ -478,7 +486,7 @@ inline std::string format_json(const stress_report& r) {
       << ",\"negative_pdf\":" << r.negative_pdf << ",\"nan_point\":" << r.nan_point << ",\"off_rect\":" << r.off_rect
       << ",\"invalid_visible\":" << r.invalid_visible << ",\"pdf_off_1e-2\":" << r.pdf_off_1e2
       << ",\"pdf_off_2x\":" << r.pdf_off_2x << ",\"map_off_1e-3\":" << r.map_off_1e3
-      << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"inverse_tested\":" << r.inverse_tested
+      << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"pdf_dir_off_1e-3\":" << r.pdf_dir_off_1e3 << ",\"inverse_tested\":" << r.inverse_tested
       << ",\"inverse_off_1e-3\":" << r.inverse_off_1e3 << ",\"reference_invalid\":" << r.reference_invalid
       << ",\"bias_configs\":" << r.bias_configs << ",\"bias_flags\":{\"solid_angle\":" << r.bias_flags_solid_angle
       << ",\"cosine\":" << r.bias_flags_cosine << ",\"irradiance\":" << r.bias_flags_irradiance << "}"
