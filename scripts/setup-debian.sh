@@ -8,6 +8,7 @@ packages=(
   catch2 librapidcheck-dev libbenchmark-dev libglm-dev
   libembree-dev libtbb-dev libtinygltf-dev libopenimageio-dev openimageio-tools
   python3-numpy python3-pandas python3-matplotlib python3-statsmodels
+  python3-venv libllvm19
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -102,13 +102,12 @@ if(RECTSAMPLE_LIBLLVM)
 else()
   message(STATUS "rectsample: no libLLVM >= 16 (Debian: libllvm19), the llvm_ad_rgb tests will skip")
 endif()
-if(BUILD_TESTING OR RECTSAMPLE_BUILD_TESTS OR NOT DEFINED RECTSAMPLE_BUILD_TESTS)
-  enable_testing()
-  foreach(_t test_plugin test_render test_variance)
-    add_test(NAME mitsuba.${_t}
-      COMMAND "${RECTSAMPLE_MITSUBA_PYTHON}" -m pytest -q -p no:cacheprovider
-              "${CMAKE_CURRENT_SOURCE_DIR}/tests/${_t}.py"
-      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-    set_tests_properties(mitsuba.${_t} PROPERTIES LABELS mitsuba ENVIRONMENT "${_rs_env}" TIMEOUT 1200)
-  endforeach()
-endif()
+# (registered whenever the plugin is built: they need nothing but the venv)
+enable_testing()
+foreach(_t test_plugin test_render test_variance)
+  add_test(NAME mitsuba.${_t}
+    COMMAND "${RECTSAMPLE_MITSUBA_PYTHON}" -m pytest -q -p no:cacheprovider
+            "${CMAKE_CURRENT_SOURCE_DIR}/tests/${_t}.py"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(mitsuba.${_t} PROPERTIES LABELS mitsuba ENVIRONMENT "${_rs_env}" TIMEOUT 1200)
+endforeach()
