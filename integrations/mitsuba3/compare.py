@@ -7,8 +7,8 @@
 Cornell box (mi.cornell_box()), `direct` integrator (one emitter and one BSDF sample, MIS) and
 `path` (max_depth 4). Variance per pixel from --seeds renders at --spp with independent seeds,
 averaged over smooth pixels (see tests/test_variance.py) and over all pixels; time per spp
-is the best of three timed renders at 64 spp (after a warm-up render, so JIT compilation is
-excluded). Equal-time efficiency = 1 / (variance x time), relative to `area`.
+is the best of five renders at 64 spp, timed in interleaved rounds (after a warm-up render,
+so JIT compilation is excluded). Equal-time efficiency = 1 / (variance x time), relative to `area`.
 """
 import argparse
 import pathlib
@@ -37,14 +37,17 @@ def scene(method, integrator):
     return mi.load_dict(rm.cornell(method, integrator, a.size, a.light_scale))
 
 
-def ms_per_spp(sc):
-    rm.render(sc, 4, seed=123)
-    best = 1e9
-    for r in range(3):
-        t = time.perf_counter()
-        rm.render(sc, 64, seed=200 + r)
-        best = min(best, time.perf_counter() - t)
-    return best / 64 * 1e3
+def ms_per_spp(scenes, rounds=5, spp=64):
+    """Best time per spp of each scene, timed in interleaved rounds (the machine is shared)."""
+    for sc in scenes:
+        rm.render(sc, 4, seed=123)  # warm-up (JIT compilation in the llvm variant)
+    best = [1e9] * len(scenes)
+    for r in range(rounds):
+        for k, sc in enumerate(scenes):
+            t = time.perf_counter()
+            rm.render(sc, spp, seed=200 + r)
+            best[k] = min(best[k], time.perf_counter() - t)
+    return [b / spp * 1e3 for b in best]
 
 
 print(f"variant {a.variant}, {a.size}x{a.size}, light scale {a.light_scale}, {a.seeds} seeds x {a.spp} spp")
@@ -56,13 +59,14 @@ for integrator in a.integrators.split(","):
     g = np.max([np.abs(c - p[:-2, 1:-1]), np.abs(c - p[2:, 1:-1]), np.abs(c - p[1:-1, :-2]), np.abs(c - p[1:-1, 2:])], axis=0)
     smooth = (g < 0.1 * c) & (c > 0) & (c < 1.0)
     rows = []
-    for m in [None] + rm.METHODS:
-        sc = scene(m, integrator)
+    scenes = [scene(m, integrator) for m in [None] + rm.METHODS]
+    times = ms_per_spp(scenes)
+    for m, sc, t in zip([None] + rm.METHODS, scenes, times):
         imgs = np.array([rm.render(sc, a.spp, seed=s) for s in range(a.seeds)])
         if a.image and integrator == "direct" and m in (None, "sr", "sr-cos"):
             strip.append(imgs[0])
         v = imgs.mean(axis=3).var(axis=0, ddof=1)
-        rows.append((m or "area (Mitsuba)", imgs.mean(), v[smooth].mean(), v.mean(), ms_per_spp(sc)))
+        rows.append((m or "area (Mitsuba)", imgs.mean(), v[smooth].mean(), v.mean(), t))
     base = rows[0]
     print(f"\n{integrator}: {int(smooth.sum())} smooth pixels of {a.size * a.size}")
     print("| emitter | mean | var ratio, smooth px | var ratio, all px | ms/spp | equal-time efficiency, smooth px |")

@@ -178,3 +178,16 @@ def test_flipped_light_lights_like_area(variant):
         stats[m] = (means.mean(), means.std(ddof=1) / np.sqrt(len(means)))
     (a, sa), (b, sb) = stats[None], stats["sr"]
     assert abs(a - b) < 4 * np.hypot(sa, sb), stats
+
+
+def test_radiance_is_a_scene_parameter(variant):
+    """mi.traverse exposes the radiance (differentiable in the AD variants); changing it rescales the image."""
+    scene = mi.load_dict(rm.cornell("sr", "direct", 16))
+    params = mi.traverse(scene)
+    key = "light.emitter.radiance.value"
+    assert key in params, list(params.keys())
+    a = rm.render(scene, 16, seed=3)
+    params[key] = params[key] * 2
+    params.update()
+    b = rm.render(scene, 16, seed=3)
+    np.testing.assert_allclose(b.mean(), 2 * a.mean(), rtol=1e-4)
