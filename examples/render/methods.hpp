@@ -5,9 +5,8 @@
 //   draw : how to draw the nx x ny samples and their estimator weights
 //          (the estimate is sum over samples of f(sample) * weight).
 // The shading loop (render.cpp) is a template over the method, so adding a method
-// is one line here (its struct) plus one line in `dispatch`. Methods whose header
-// has not landed in the library yet are listed in `pending_methods` with a reason:
-// asking for them is a clear error, not a silent fallback.
+// is one line here (its struct) plus one line in `dispatch`. An unknown name is a clear
+// error, never a silent fallback.
 #pragma once
 
 #include <rectsample/area.hpp>
@@ -15,22 +14,10 @@
 #include <rectsample/rect.hpp>
 #include <rectsample/stratify.hpp>
 
-#if __has_include(<rectsample/sr.hpp>)
 #include <rectsample/sr.hpp>
-#define RSR_HAVE_SR 1
-#endif
-#if __has_include(<rectsample/sr_cosine.hpp>)
 #include <rectsample/sr_cosine.hpp>
-#define RSR_HAVE_SR_COS 1
-#endif
-#if __has_include(<rectsample/as.hpp>)
 #include <rectsample/as.hpp>
-#define RSR_HAVE_AS 1
-#endif
-#if __has_include(<rectsample/aa.hpp>)
 #include <rectsample/aa.hpp>
-#define RSR_HAVE_AA 1
-#endif
 
 #include <cstring>
 #include <string>
@@ -57,24 +44,22 @@ template <class S>
 struct make_p_grid {  // S(light, p, nx, ny): samplers that stratify natively
     static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) { return S(l, p, nx, ny); }
 };
-#ifdef RSR_HAVE_SR
 template <class S>
 struct make_sr_nofix {  // S(light, p, sr_params::nofix()): Urena's textbook map, neither memo fix
     static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p, rectsample::sr_params::nofix()); }
 };
-#endif
-#ifdef RSR_HAVE_AA
 template <class S>
-struct make_aa {  // S(light, p, n): an n x n grid (the integrator checks nx == ny)
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int) { return S(l, p, nx); }
+struct make_aa {  // S(light, p, nx, ny): nx x ny equal-area cells
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) {
+        return S(l, p, nx, ny, rectsample::aa_params::defaults<T>());
+    }
 };
 template <class S>
 struct make_aa_memo {  // the memo's literal disks
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int) {
-        return S(l, p, nx, rectsample::aa_params::literal<T>());
+    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) {
+        return S(l, p, nx, ny, rectsample::aa_params::literal<T>());
     }
 };
-#endif
 
 // --- draw policies: call f(sample, weight) for each of the nx * ny samples; next() gives jitter in [0,1)^2
 /// sample(u) on jittered strata of the unit square: weight 1 / (N pdf).
@@ -132,21 +117,13 @@ struct method {
 
 // --- the methods: one line each ----------------------------------------------------------
 struct area_method : method<rectsample::area_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "area"; };
-#ifdef RSR_HAVE_SR
 struct sr_method : method<rectsample::sr_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "sr"; };
 struct sr_nofix_method : method<rectsample::sr_sampler<T>, make_sr_nofix, draw_stratified> { static constexpr const char* name = "sr-nofix"; };
-#endif
-#ifdef RSR_HAVE_SR_COS
 struct sr_cos_method : method<rectsample::sr_cos_sampler<T>, make_p_normal, draw_stratified> { static constexpr const char* name = "sr-cos"; };
-#endif
-#ifdef RSR_HAVE_AS
 struct as_method : method<rectsample::as_sampler<T>, make_p_grid, draw_all> { static constexpr const char* name = "as"; };
 struct as_progressive_method : method<rectsample::as_progressive_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "as-progressive"; };
-#endif
-#ifdef RSR_HAVE_AA
 struct aa_method : method<rectsample::aa_sampler<T>, make_aa, draw_weighted, true> { static constexpr const char* name = "aa"; };
 struct aa_memo_method : method<rectsample::aa_sampler<T>, make_aa_memo, draw_weighted, true> { static constexpr const char* name = "aa-memo"; };
-#endif
 
 template <class M>
 struct tag {
@@ -157,21 +134,13 @@ struct tag {
 template <class F>
 bool dispatch(const std::string& name, F&& f) {
     if (name == area_method::name) return f(tag<area_method>{}), true;
-#ifdef RSR_HAVE_SR
     if (name == sr_method::name) return f(tag<sr_method>{}), true;
     if (name == sr_nofix_method::name) return f(tag<sr_nofix_method>{}), true;
-#endif
-#ifdef RSR_HAVE_SR_COS
     if (name == sr_cos_method::name) return f(tag<sr_cos_method>{}), true;
-#endif
-#ifdef RSR_HAVE_AS
     if (name == as_method::name) return f(tag<as_method>{}), true;
     if (name == as_progressive_method::name) return f(tag<as_progressive_method>{}), true;
-#endif
-#ifdef RSR_HAVE_AA
     if (name == aa_method::name) return f(tag<aa_method>{}), true;
     if (name == aa_memo_method::name) return f(tag<aa_memo_method>{}), true;
-#endif
     return false;
 }
 
@@ -181,16 +150,9 @@ inline const std::vector<std::string>& all_names() {
     return n;
 }
 
-/// Why a known method cannot be used by this build ("" if it can).
+/// Why a method name cannot be used ("" if it can).
 inline std::string unavailable_reason(const std::string& name) {
-    if (dispatch(name, [](auto) {})) return "";
-    if (name == "aa") return "needs rectsample/aa.hpp, which is not in the library yet";
-    if (name == "aa-memo") return "needs rectsample/aa.hpp's memo variant, which is not in the library yet";
-    if (name == "as" || name == "as-progressive") return "needs rectsample/as.hpp, which is not in the library yet";
-    if (name == "sr") return "needs rectsample/sr.hpp, which is not in the library yet";
-    if (name == "sr-cos") return "needs rectsample/sr_cosine.hpp, which is not in the library yet";
-    if (name == "sr-nofix") return "needs rectsample/sr.hpp, which is not in the library yet";
-    return "unknown method";
+    return dispatch(name, [](auto) {}) ? "" : "unknown method";
 }
 
 }  // namespace rsr::methods
