@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
         const auto p1 = name.find('/'), p2 = name.find('/', p1 + 1);
         std::string op = name.substr(p1 + 1, p2 - p1 - 1);
         if (op.rfind("sample1-simd", 0) == 0) op = "sample1";
+        if (op == "batch16") op = "sample16";  // 16 samples per point either way
         const std::string base = "area/" + op + name.substr(p2);
         const auto it = rep.ns.find(base);
         if (it != rep.ns.end()) std::printf("| %s | %.2f | %.2fx |\n", name.c_str(), t, t / median(it->second));

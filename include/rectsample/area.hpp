@@ -19,14 +19,14 @@ struct rect_view {
     local_frame<T> f;   ///< p in the light's frame (foot-relative extents, height, facing normal)
     T lx, ly;
 
-    rect_view(const rect<T>& light, const vec3<T>& point)
+    RECTSAMPLE_INLINE rect_view(const rect<T>& light, const vec3<T>& point)
         : s(light.s), ux(light.ux), uy(light.uy), p(point), f(make_local_frame(light, point)), lx(light.lx),
           ly(light.ly) {}
 
     /// A point on the light, given both by its corner-relative (a, b) and foot-relative (x, y)
     /// coordinates -> world point, unit direction, distance. Computing the direction from
     /// (x, y, -h) rather than (point - p) keeps full precision at grazing incidence.
-    void geometry(const T& a, const T& b, const T& x, const T& y, vec3<T>& point, vec3<T>& wi, T& dist) const {
+    RECTSAMPLE_INLINE void geometry(const T& a, const T& b, const T& x, const T& y, vec3<T>& point, vec3<T>& wi, T& dist) const {
         point = s + ux * a + uy * b;
         const T d2 = x * x + y * y + f.h * f.h;
         dist = sqrt(d2);
@@ -35,7 +35,7 @@ struct rect_view {
     }
 
     /// Intersect the ray p + t wi with the light's plane.
-    plane_hit<T> hit(const vec3<T>& wi) const {
+    RECTSAMPLE_INLINE plane_hit<T> hit(const vec3<T>& wi) const {
         plane_hit<T> r;
         r.cos_light = -dot(wi, f.nf);
         const mask_t<T> front = r.cos_light > lit<T>(0) && f.valid;
@@ -61,13 +61,13 @@ public:
     using mask = mask_t<T>;
 
     /// Per-shading-point setup (cheap: the light's frame and the height of p).
-    area_sampler(const rect<T>& light, const vec3<T>& p) : v_(light, p), inv_area_(lit<T>(1) / (light.lx * light.ly)) {}
+    RECTSAMPLE_INLINE area_sampler(const rect<T>& light, const vec3<T>& p) : v_(light, p), inv_area_(lit<T>(1) / (light.lx * light.ly)) {}
 
     /// False where no direction can reach the light (p behind a one-sided light, on its plane, bad input).
     mask valid() const { return v_.f.valid; }
 
     /// Uniform point on the light; pdf with respect to solid angle: d^3 / (h * A) = d^2 / (cos theta' * A).
-    light_sample<T> sample(const vec2<T>& u) const {
+    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const {
         light_sample<T> r;
         const T a = u.x * v_.lx, b = u.y * v_.ly;
         v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
@@ -78,14 +78,14 @@ public:
     }
 
     /// Density of direction wi with respect to solid angle at p (0 if wi misses the light).
-    T pdf(const vec3<T>& wi) const {
+    RECTSAMPLE_INLINE T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = v_.hit(wi);
         const T pdf = h.t * h.t * inv_area_ / h.cos_light;
         return select<T>(h.inside && isfinite(pdf), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi.
-    light_inverse<T> invert(const vec3<T>& wi) const {
+    RECTSAMPLE_INLINE light_inverse<T> invert(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = v_.hit(wi);
         light_inverse<T> r;
         const T top = lit<T>(one_minus_epsilon<T>());

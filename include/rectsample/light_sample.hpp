@@ -27,7 +27,7 @@ struct light_inverse {
 namespace detail {
 /// Zero every field of the invalid lanes so that no NaN or Inf escapes.
 template <class T>
-light_sample<T> sanitize(light_sample<T> s) {
+RECTSAMPLE_INLINE light_sample<T> sanitize(light_sample<T> s) {
     const vec3<T> zero{lit<T>(0), lit<T>(0), lit<T>(0)};
     s.valid = s.valid && isfinite(s.pdf) && s.pdf > lit<T>(0) && all_finite(s.point) && all_finite(s.wi);
     s.point = select(s.valid, s.point, zero);

@@ -187,7 +187,7 @@ struct local_frame {
 };
 
 template <class T>
-local_frame<T> make_local_frame(const rect<T>& light, const vec3<T>& p) {
+RECTSAMPLE_INLINE local_frame<T> make_local_frame(const rect<T>& light, const vec3<T>& p) {
     using VT = value_traits<T>;
     using W = wide_t<T>;
     auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };

@@ -11,6 +11,17 @@
 #include <limits>
 #include <type_traits>
 
+// Forced inlining of the per-sample and per-setup paths: GCC's size heuristics otherwise leave
+// some of them out of line depending on what else the translation unit instantiates (measured:
+// 2-3x swings of the same sampler between benchmarks). Define RECTSAMPLE_INLINE to override.
+#ifndef RECTSAMPLE_INLINE
+#if defined(__GNUC__) || defined(__clang__)
+#define RECTSAMPLE_INLINE inline __attribute__((always_inline))
+#else
+#define RECTSAMPLE_INLINE inline
+#endif
+#endif
+
 namespace rectsample {
 
 // Math used unqualified in the library; ADL adds the overloads of packet types.

@@ -12,11 +12,7 @@
 #include <cstring>
 #include <type_traits>
 
-#if defined(__GNUC__) || defined(__clang__)
-#define RECTSAMPLE_AS_INLINE inline __attribute__((always_inline))
-#else
-#define RECTSAMPLE_AS_INLINE inline
-#endif
+#define RECTSAMPLE_AS_INLINE RECTSAMPLE_INLINE  // value.hpp
 
 namespace rectsample {
 namespace detail {

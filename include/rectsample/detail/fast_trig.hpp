@@ -21,14 +21,9 @@
 #include <emmintrin.h>
 #endif
 
-// Forced inlining of the per-sample helpers: GCC's size heuristics otherwise leave some of them
-// out of line depending on what else the translation unit instantiates (measured: 2x swings).
+// Forced inlining of the per-sample helpers (value.hpp's RECTSAMPLE_INLINE).
 #ifndef RECTSAMPLE_SR_INLINE
-#if defined(__GNUC__) || defined(__clang__)
-#define RECTSAMPLE_SR_INLINE inline __attribute__((always_inline))
-#else
-#define RECTSAMPLE_SR_INLINE inline
-#endif
+#define RECTSAMPLE_SR_INLINE RECTSAMPLE_INLINE
 #endif
 
 namespace rectsample {

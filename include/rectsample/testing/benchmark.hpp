@@ -10,11 +10,14 @@
 #pragma once
 
 #include "../analytic.hpp"
+#include "../stratify.hpp"
 #include "stress_bank.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <map>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -56,15 +59,46 @@ inline std::map<std::string, double>& items_per_iteration() {
     return m;
 }
 
-enum class bench_op { sample1, sample16, pdf, invert };
+/// sample16 calls sample(u) 16 times; batch16 the sampler's batch entry point
+/// sample(const vec2*, light_sample*, 16) where it has one; strata16 a whole 4 x 4 stratified
+/// estimate of one integral, by the method's native strata where it has them (AS's Algorithm 1
+/// march, AA's weighted cells) and by stratify.hpp driving sample() otherwise.
+enum class bench_op { sample1, sample16, batch16, strata16, pdf, invert };
 inline const char* to_string(bench_op o) {
     switch (o) {
         case bench_op::sample1: return "sample1";
         case bench_op::sample16: return "sample16";
+        case bench_op::batch16: return "batch16";
+        case bench_op::strata16: return "strata16";
         case bench_op::pdf: return "pdf";
         case bench_op::invert: return "invert";
     }
     return "?";
+}
+
+template <class S, class T, class = void> struct has_batch : std::false_type {};
+template <class S, class T>
+struct has_batch<S, T, std::void_t<decltype(std::declval<const S&>().sample(std::declval<const vec2<T>*>(),
+                                                                            std::declval<light_sample<T>*>(), std::size_t{}))>>
+    : std::true_type {};
+template <class A, class T, class = void> struct has_native_estimator : std::false_type {};
+template <class A, class T>
+struct has_native_estimator<A, T, std::void_t<decltype(std::declval<const A&>().estimate(
+                                       std::declval<const rect<T>&>(), std::declval<const vec3<T>&>(),
+                                       std::declval<const vec3<T>&>(), 4, 4, std::declval<T (*)(const vec3<T>&)>(),
+                                       std::declval<vec2<T> (*)()>()))>> : std::true_type {};
+
+/// Whether `op` applies to the adapter's sampler in precision T.
+template <class Adapter, class T>
+bool applies(bench_op op) {
+    using S = decltype(std::declval<const Adapter&>().template make<T>(std::declval<const rect<T>&>(),
+                                                                       std::declval<const vec3<T>&>(),
+                                                                       std::declval<const vec3<T>&>()));
+    switch (op) {
+        case bench_op::invert: return Adapter::has_inverse;
+        case bench_op::batch16: return has_batch<S, T>::value;
+        default: return true;
+    }
 }
 
 /// Register `op` for `adapter` on `bank` (copied into the benchmark).
@@ -73,10 +107,29 @@ void register_benchmark(const Adapter& adapter, const bench_bank<T>& bank, categ
     const std::string name = std::string(Adapter::name) + "/" + to_string(op) + "/" + to_string(cat) + "/" + precision;
     const std::size_t n = bank.size();
     if (n == 0) return;
-    items_per_iteration()[name] = static_cast<double>(op == bench_op::sample16 ? 16 * n : n);
-    benchmark::RegisterBenchmark(name.c_str(), [adapter, bank, op, n](benchmark::State& state) {
+    const bool sixteen = op == bench_op::sample16 || op == bench_op::batch16 || op == bench_op::strata16;
+    items_per_iteration()[name] = static_cast<double>(sixteen ? 16 * n : n);
+    benchmark::RegisterBenchmark(name.c_str(), [adapter, bank, op, n, sixteen](benchmark::State& state) {
+        std::array<vec2<T>, 16> u16{};
+        std::array<light_sample<T>, 16> out16{};
         for (auto _ : state) {
             for (std::size_t i = 0; i < n; ++i) {
+                if (op == bench_op::strata16) {  // an estimate of the integral of wi.z from 4 x 4 strata
+                    std::size_t k = 0;
+                    auto next = [&] { return bank.u[(i + 257 * k++) % n]; };
+                    auto g = [](const vec3<T>& w) { return w.z; };
+                    double e = 0;
+                    if constexpr (has_native_estimator<Adapter, T>::value) {
+                        e = adapter.estimate(bank.lights[i], bank.points[i], bank.normals[i], 4, 4, g, next);
+                    } else {
+                        const auto s = adapter.template make<T>(bank.lights[i], bank.points[i], bank.normals[i]);
+                        sample_stratified(s, 4, 4, next, [&](const light_sample<T>& ls, T w) {
+                            if (ls.valid) e += static_cast<double>(w * g(ls.wi) / ls.pdf);
+                        });
+                    }
+                    benchmark::DoNotOptimize(e);
+                    continue;
+                }
                 const auto s = adapter.template make<T>(bank.lights[i], bank.points[i], bank.normals[i]);
                 switch (op) {
                     case bench_op::sample1: {
@@ -90,6 +143,16 @@ void register_benchmark(const Adapter& adapter, const bench_bank<T>& bank, categ
                             benchmark::DoNotOptimize(ls);
                         }
                         break;
+                    case bench_op::batch16: {
+                        using S = std::decay_t<decltype(s)>;
+                        if constexpr (has_batch<S, T>::value) {
+                            for (std::size_t k = 0; k < 16; ++k) u16[k] = bank.u[(i + k * 257) % n];
+                            s.sample(u16.data(), out16.data(), 16);
+                            benchmark::DoNotOptimize(out16);
+                        }
+                        break;
+                    }
+                    case bench_op::strata16: break;
                     case bench_op::pdf: {
                         const auto q = s.pdf(bank.directions[i]);
                         benchmark::DoNotOptimize(q);
@@ -105,7 +168,7 @@ void register_benchmark(const Adapter& adapter, const bench_bank<T>& bank, categ
             }
         }
         state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
-                                static_cast<std::int64_t>(op == bench_op::sample16 ? 16 * n : n));
+                                static_cast<std::int64_t>(sixteen ? 16 * n : n));
     });
 }
 
@@ -115,10 +178,10 @@ void register_all(const Adapter& adapter, const std::vector<category>& cats, std
     for (category c : cats) {
         const bench_bank<float> bf = make_bench_bank<float>(c, count);
         const bench_bank<double> bd = make_bench_bank<double>(c, count);
-        for (bench_op op : {bench_op::sample1, bench_op::sample16, bench_op::pdf, bench_op::invert}) {
-            if (op == bench_op::invert && !Adapter::has_inverse) continue;
-            register_benchmark(adapter, bf, c, op, "float");
-            register_benchmark(adapter, bd, c, op, "double");
+        for (bench_op op : {bench_op::sample1, bench_op::sample16, bench_op::batch16, bench_op::strata16, bench_op::pdf,
+                            bench_op::invert}) {
+            if (applies<Adapter, float>(op)) register_benchmark(adapter, bf, c, op, "float");
+            if (applies<Adapter, double>(op)) register_benchmark(adapter, bd, c, op, "double");
         }
     }
 }
