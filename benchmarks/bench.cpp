@@ -52,9 +52,10 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 #ifdef RECTSAMPLE_BENCH_SIMD
-// One shading point per lane: the area sampler on std::experimental::native_simd<float>.
+// One shading point per lane: a sampler on std::experimental::native_simd<float>.
 using P = std::experimental::native_simd<float>;
-void register_simd_area(category c) {
+template <class Sampler>
+void register_simd(const char* method, category c) {
     const bench_bank<float> b = make_bench_bank<float>(c, 4096);
     const std::size_t W = P::size(), n = b.size() / W;
     std::vector<rect<P>> lights;
@@ -74,13 +75,13 @@ void register_simd_area(category c) {
         pts.push_back(p);
         us.push_back(u);
     }
-    const std::string name = std::string("area/sample1-simd") + std::to_string(W) + "/" + to_string(c) + "/float";
+    const std::string name = std::string(method) + "/sample1-simd" + std::to_string(W) + "/" + to_string(c) + "/float";
     items_per_iteration()[name] = static_cast<double>(n * W);
     const auto items = static_cast<std::int64_t>(n * W);
     benchmark::RegisterBenchmark(name.c_str(), [lights, pts, us, n, items](benchmark::State& state) {
         for (auto _ : state)
             for (std::size_t i = 0; i < n; ++i) {
-                const area_sampler<P> s(lights[i], pts[i]);
+                const Sampler s(lights[i], pts[i]);
                 const auto ls = s.sample(us[i]);
                 benchmark::DoNotOptimize(ls);
             }
@@ -115,7 +116,10 @@ int main(int argc, char** argv) {
             return 2;
         }
 #ifdef RECTSAMPLE_BENCH_SIMD
-    for (category c : cs) register_simd_area(c);
+    for (category c : cs) {
+        register_simd<area_sampler<P>>("area", c);
+        if (std::find(methods.begin(), methods.end(), "sr") != methods.end()) register_simd<sr_sampler<P>>("sr", c);
+    }
 #endif
     int rargc = static_cast<int>(rest.size());
     benchmark::Initialize(&rargc, rest.data());

@@ -15,10 +15,7 @@ TEST_CASE("area sampling passes every property check (float)", "[area][propertie
     // A float direction cannot resolve better than ~6e-8 rad: the round trip through a float
     // direction is limited by that at grazing incidence and for tiny lights at distance, for
     // any sampler (docs/methods/area.md has the measurement). Everything else is exact.
-    expectations e;
-    e.inverse_off_1e3 = 1.0;
-    e.pdf_dir_off_1e3 = 1.0;  // pdf(direction) of a float direction: the same limit (its cosine to the plane)
-    require_properties<float>(area_adapter{}, e);
+    require_properties<float>(area_adapter{}, float_direction_limits());
 }
 
 TEST_CASE("float round trip is exact where the direction resolves the light", "[area][properties]") {

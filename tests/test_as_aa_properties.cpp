@@ -7,22 +7,12 @@
 using namespace rectsample;
 using namespace rectsample::testing;
 
-namespace {
-// A float direction resolves ~6e-8 rad: at grazing incidence and for tiny lights at distance
-// the round trip through it cannot be better than that, for any sampler (docs/methods/area.md).
-expectations float_expectations() {
-    expectations e;
-    e.inverse_off_1e3 = 1.0;
-    e.pdf_dir_off_1e3 = 1.0;  // pdf(direction) of a float direction: the same limit (its cosine to the plane)
-    return e;
-}
-}  // namespace
 
 TEST_CASE("as-progressive passes every property check (double)", "[as][properties]") {
     require_properties<double>(as_progressive_adapter{});
 }
 TEST_CASE("as-progressive passes every property check (float)", "[as][properties]") {
-    require_properties<float>(as_progressive_adapter{}, float_expectations());
+    require_properties<float>(as_progressive_adapter{}, float_direction_limits());
 }
 // The mixture's pdf is piecewise (one piece per cell), which the quadrature of the bias and
 // integral checks refines at every cell edge: fewer such configurations keep the run short.
@@ -37,11 +27,11 @@ TEST_CASE("stratified as (4x4 mixture) passes every property check (double)", "[
 TEST_CASE("stratified as (4x4 mixture) passes every property check (float)", "[as][properties]") {
     // pdf by direction has to find the cell a float direction hits: within the direction's
     // rounding of a cell edge it may pick the neighbour, whose density differs
-    expectations e = float_expectations();
+    expectations e = float_direction_limits();
     e.pdf_dir_mismatch = 1e-3;
     require_properties<float>(as_adapter{}, e, stratified_options());
 }
 TEST_CASE("aa's sampled density (uniform, for MIS) passes every property check", "[aa][properties]") {
     require_properties<double>(aa_adapter{});
-    require_properties<float>(aa_adapter{}, float_expectations());
+    require_properties<float>(aa_adapter{}, float_direction_limits());
 }

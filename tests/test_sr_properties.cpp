@@ -7,27 +7,17 @@
 using namespace rectsample;
 using namespace rectsample::testing;
 
-namespace {
-// A float direction resolves ~6e-8 rad: the round trip through it is limited by that at grazing
-// incidence and for tiny lights at distance, for any sampler (docs/methods/area.md).
-expectations float_expectations() {
-    expectations e;
-    e.inverse_off_1e3 = 1.0;
-    e.pdf_dir_off_1e3 = 1.0;  // pdf(direction) of a float direction: the same limit (its cosine to the plane)
-    return e;
-}
-}  // namespace
 
 TEST_CASE("sr passes every property check (double)", "[sr][properties]") { require_properties<double>(sr_adapter{}); }
 TEST_CASE("sr passes every property check (float)", "[sr][properties]") {
-    require_properties<float>(sr_adapter{}, float_expectations());
+    require_properties<float>(sr_adapter{}, float_direction_limits());
 }
 // sr-cos's pdf by direction inverts SR and then the warp: under a grazing point SR's inverse
 // is ill-conditioned at the light's far edges (a sliver of u covers them), so pdf(direction)
 // agrees with the sample's pdf to ~1e-6 there rather than to rounding; what MIS notices
 // (> 1e-3) must not happen.
 static expectations cos_expectations(bool is_float) {
-    expectations e = is_float ? float_expectations() : expectations{};
+    expectations e = is_float ? float_direction_limits() : expectations{};
     e.pdf_dir_mismatch = 1.0;
     if (!is_float) e.pdf_dir_off_1e3 = 1e-4;
     return e;

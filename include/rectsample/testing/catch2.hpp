@@ -25,6 +25,16 @@ struct expectations {
     bool check_bias = true, check_chi2 = true;
 };
 
+/// What no float sampler can do: a float direction resolves ~6e-8 rad, so at grazing incidence
+/// (its cosine to the light's plane is ~h/d) and for tiny lights far away, neither the round
+/// trip u -> wi -> u nor pdf(wi) can be better than that direction allows (docs/methods/area.md).
+inline expectations float_direction_limits() {
+    expectations e;
+    e.inverse_off_1e3 = 1.0;
+    e.pdf_dir_off_1e3 = 1.0;
+    return e;
+}
+
 template <class T, class Adapter>
 void require_properties(const Adapter& adapter, category cat, const expectations& e = {},
                         const stress_options& so = {}, const chi2_options& co = {}) {
