@@ -40,7 +40,7 @@ const char* usage =
     "  --stderr-out F.exr  also write the per-pixel standard error of the estimate\n"
     "  --no-png            do not write OUT.png\n"
     "  --quiet             no warnings, no progress bar\n"
-    "  --list-methods      print the methods and whether this build has them\n";
+    "  --list-methods      print the method names\n";
 
 struct cli_error : std::runtime_error {
     using std::runtime_error::runtime_error;
