@@ -6,39 +6,14 @@
 #include <rectsample/aa.hpp>
 #include <rectsample/analytic.hpp>
 
+#include "front_side.hpp"
+
 using namespace rectsample;
 using LD = long double;
 
 namespace {
 
-struct scene {
-    rect<double> light;
-    vec3<double> p;
-};
-
-vec3<double> rand_dir(std::mt19937_64& g) {
-    std::normal_distribution<double> N(0, 1);
-    for (;;) {
-        const vec3<double> v{N(g), N(g), N(g)};
-        const double l = length(v);
-        if (l > 1e-9) return v / l;
-    }
-}
-
-// stress bank "typical", front side only
-scene typical(std::mt19937_64& g) {
-    std::uniform_real_distribution<double> U(0, 1);
-    auto u = [&](double lo, double hi) { return lo + (hi - lo) * U(g); };
-    for (;;) {
-        const vec3<double> n = rand_dir(g);
-        const vec3<double> t = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
-        const vec3<double> e1 = normalize(cross(t, n)), e2 = cross(n, e1);
-        const vec3<double> c{u(-5, 5), u(-5, 5), u(-5, 5)};
-        const auto r = make_rect_centered(c, e1, e2, u(0.2, 2) / 2, u(0.2, 2) / 2);
-        const vec3<double> p = c + rand_dir(g) * u(0.3, 5);
-        if (r && dot(p - r.value.s, r.value.n) > 0) return {r.value, p};
-    }
-}
+using test::scene;
 
 // E over the jitter of AA's estimate of int cos theta' dw: sum_k cos(p_k) w_k, averaged
 double aa_estimate(const aa_sampler<double>& S, const vec3<double>& nf, int reps, std::mt19937_64& g) {
@@ -61,7 +36,7 @@ TEST_CASE("aa: bias decreases with n toward 0; aa-memo tends to (pi/4) Omega / i
     double mean_abs[5] = {}, memo_err[5] = {};
     const int ncfg = 8;
     for (int c = 0; c < ncfg; ++c) {
-        const scene s = typical(g);
+        const scene s = test::draw_front("typical", g);
         const rect<LD> rl = rect_cast<LD>(s.light);
         const double exact = double(cosine_weighted_solid_angle(rl, vec_cast<LD>(s.p)));
         const double omega = double(solid_angle(rl, vec_cast<LD>(s.p)));
@@ -95,7 +70,7 @@ TEST_CASE("aa: ls.pdf is the exact density of the jittered samples", "[aa][pdf]"
     std::uniform_real_distribution<double> U(0.01, 0.99);
     int checked = 0;
     for (int c = 0; c < 100; ++c) {
-        const scene s = typical(g);
+        const scene s = test::draw_front("typical", g);
         const aa_sampler<double> A(s.light, s.p, 1 + c % 7);
         const area_sampler<double> B(s.light, s.p);
         for (int k = 0; k < 4; ++k) {
