@@ -489,3 +489,38 @@ TEST_CASE("sr-cos: the batch entry point returns what sample(u) returns", "[sr]"
         }
     }
 }
+
+TEST_CASE("sr: the sampler-free pdf by direction equals the sampler's pdf", "[sr]") {
+    // sr_sampler<T>::pdf(light, p, wi) runs only the part of the setup pdf() needs: the same code,
+    // so the same value, up to a compiler contracting a * b + c differently in the two inlining
+    // contexts (this test is built with -march=x86-64-v3, FMA, where the CPU has it). Seen here:
+    // 52 float ulps (3e-6) for p just above a large light, where the VOS denominators of Omega
+    // are sums of terms of both signs; without FMA the two are identical.
+    rng r(12);
+    int compared = 0, nonzero = 0;
+    for (int k = 0; k < 400; ++k) {
+        const setup s = (k % 4 == 0) ? r.typical() : (k % 4 == 1) ? r.tiny()
+                      : (k % 4 == 2) ? r.glancing(true, std::pow(10.0, r.U(-6, -2))) : r.glancing(false, 1e-3);
+        const rect<float> lf = rect_cast<float>(s.light);
+        const vec3<float> pf = vec_cast<float>(s.p);
+        const sr_sampler<float> sf(lf, pf);
+        const sr_sampler<double> sd(s.light, s.p);
+        for (int j = 0; j < 8; ++j) {
+            const vec2<float> u{static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+            // towards the light (sampled) and a random direction (mostly off the light)
+            const vec3<float> wf[2] = {sf.sample(u).wi, vec_cast<float>(r.dir())};
+            for (const vec3<float>& w : wf) {
+                const float a = sr_sampler<float>::pdf(lf, pf, w), b = sf.pdf(w);
+                INFO("configuration " << k << ": " << a << " vs " << b);
+                REQUIRE(std::abs(a - b) <= 1e-5f * b);  // (0 == 0 off the light)
+                const vec3<double> wd = vec_cast<double>(w);
+                const double ad = sr_sampler<double>::pdf(s.light, s.p, wd), bd = sd.pdf(wd);
+                REQUIRE(std::abs(ad - bd) <= 1e-13 * bd);
+                ++compared;
+                nonzero += b > 0;
+            }
+        }
+    }
+    INFO("compared " << compared << " directions, " << nonzero << " on the light");
+    REQUIRE(nonzero > compared / 3);
+}

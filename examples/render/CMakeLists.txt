@@ -52,6 +52,27 @@ add_executable(rectsample-render
   render.cpp
   image_io.cpp)
 target_compile_features(rectsample-render PRIVATE cxx_std_17)
+# Instruction set. The renderer is an example built from source on the machine that runs it:
+# x86-64-v3 (AVX2 + FMA, which turns on the samplers' 8-lane batch path, detail/pack8.hpp) where
+# the compiler can target it and this CPU has AVX2, else x86-64-v2 where available, else the
+# compiler's default. -DRSR_RENDER_ARCH=<value for -march> overrides ("" = compiler default).
+include(CheckCXXCompilerFlag)
+if(NOT DEFINED RSR_RENDER_ARCH)
+  set(_rsr_arch "")
+  check_cxx_compiler_flag(-march=x86-64-v3 RSR_CXX_HAS_X86_64_V3)
+  check_cxx_compiler_flag(-march=x86-64-v2 RSR_CXX_HAS_X86_64_V2)
+  execute_process(COMMAND grep -q avx2 /proc/cpuinfo RESULT_VARIABLE _rsr_no_avx2 OUTPUT_QUIET ERROR_QUIET)
+  if(RSR_CXX_HAS_X86_64_V3 AND _rsr_no_avx2 EQUAL 0)
+    set(_rsr_arch x86-64-v3)
+  elseif(RSR_CXX_HAS_X86_64_V2)
+    set(_rsr_arch x86-64-v2)
+  endif()
+  set(RSR_RENDER_ARCH "${_rsr_arch}" CACHE STRING "-march for rectsample-render (empty: compiler default)")
+endif()
+if(RSR_RENDER_ARCH)
+  target_compile_options(rectsample-render PRIVATE -march=${RSR_RENDER_ARCH})
+endif()
+message(STATUS "rectsample-render: -march=${RSR_RENDER_ARCH}")
 target_link_libraries(rectsample-render PRIVATE
   rectsample::rectsample TinyGLTF::TinyGLTF embree TBB::tbb OpenImageIO::OpenImageIO)
 # the project's warning set (and -Werror when RECTSAMPLE_WERROR), when the top level defines it

@@ -336,8 +336,10 @@ struct integrator : integrator_base {
                 ++st.lights_culled;
                 continue;
             }
-            sc.sampler_of_light[k] = static_cast<int>(sc.samplers.size());
-            sc.samplers.push_back(smp);
+            if (opt.mis) {  // kept for the MIS weight of the BSDF sample only
+                sc.sampler_of_light[k] = static_cast<int>(sc.samplers.size());
+                sc.samplers.push_back(smp);
+            }
             st.light_samples += sc.drawn.size();
             // 2. shading: BSDF x cosine x weight, and shadow rays only for non-zero contributions
             const v3 fl = mul(f, L.radiance);
@@ -433,6 +435,13 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
         getrusage(RUSAGE_SELF, &ru);
         return double(ru.ru_utime.tv_sec) + double(ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
     };
+    // the worker threads are started before the clock: thread creation is not rendering
+    const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    arena.initialize();
+    arena.execute([&]() {
+        tbb::parallel_for(0, threads, [&](int) { (void)tstats.local(); (void)tscratch.local(); });
+    });
     const double cpu0 = cpu_seconds();
     const auto start = clock_type::now();
     const std::uint64_t tick0 = ticks();
@@ -497,8 +506,6 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
                 tiles_done.fetch_add(1);
             }
     };
-    const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
     arena.execute([&]() { tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1), body); });
     const double wall = std::chrono::duration<double>(clock_type::now() - start).count();
     const std::uint64_t tick_span = ticks() - tick0;

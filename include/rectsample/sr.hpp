@@ -22,6 +22,8 @@
 #include "area.hpp"
 #include "detail/fast_trig.hpp"
 #include "detail/pack4.hpp"
+#include "detail/pack8.hpp"
+#include "detail/pack_twin.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -102,6 +104,14 @@ template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
         return inverse_power_of_two_f4(m);
     }
 #endif
+#ifdef RECTSAMPLE_HAS_PACK8
+    else if constexpr (std::is_same<T, f8>::value) {
+        return inverse_power_of_two_f8(m);
+    }
+#endif
+    else if constexpr (is_twin<T>::value) {
+        return T{inverse_power_of_two(m.a), inverse_power_of_two(m.b)};
+    }
     else {
         return lit<T>(1) / m;
     }
@@ -112,7 +122,8 @@ template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
 template <class T>
 RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s) {
     const T z = lit<T>(0);
-    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z;
+    // summed as a tree, the fields computed last (wi) added last: short dependency chain
+    const T any = ((s.pdf * z + s.point.x * z) + (s.point.y * z + s.point.z * z)) + ((s.wi.x * z + s.wi.y * z) + s.wi.z * z);
     s.valid = s.valid && any == z && s.pdf > z;
     const vec3<T> zero{z, z, z};
     s.point = select(s.valid, s.point, zero);
@@ -177,8 +188,8 @@ template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, 
                                               const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
     const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
     const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
-    const T D1 = ra0 * rb0 * rb1 + d_a0b0 * rb1 + d_a0b1 * rb0 + d_b0b1 * ra0;
-    const T D2 = ra0 * rb1 * ra1 + d_a0b1 * ra1 + d_a0a1 * rb1 + d_b1a1 * ra0;
+    const T D1 = (ra0 * rb0 * rb1 + d_a0b0 * rb1) + (d_a0b1 * rb0 + d_b0b1 * ra0);  // (sums as trees: latency)
+    const T D2 = (ra0 * rb1 * ra1 + d_a0b1 * ra1) + (d_a0a1 * rb1 + d_b1a1 * ra0);
     return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
 }
 }  // namespace detail
@@ -191,25 +202,39 @@ public:
 
     /// Per-shading-point setup: frame, corner distances, Omega and the half angles e0/2, e1/2, B.
     RECTSAMPLE_SR_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
+        : sr_sampler(light, p, prm, true) {}
+
+    /// pdf by direction with only the part of the setup it needs (frame, Omega, regimes): what a
+    /// renderer's MIS weight calls for a BSDF-sampled direction. Equal to sr_sampler(light, p, prm).pdf(wi).
+    RECTSAMPLE_SR_INLINE static T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>& wi,
+                                      const sr_params& prm = sr_params::defaults<scalar_t<T>>()) {
+        return sr_sampler(light, p, prm, false).pdf(wi);
+    }
+
+private:
+    /// The setup; with map = false, only what pdf() reads (the sampling constants are left zero).
+    RECTSAMPLE_SR_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm, bool map)
         : v_(light, p), fixes_(prm.fixes) {
         const T zero = lit<T>(0), one = lit<T>(1);
         valid_ = v_.f.valid;
-        // harmless values in invalid lanes so that nothing below produces NaN
-        const T hf = select<T>(valid_, v_.f.h, one);
-        const T xa = select<T>(valid_, v_.f.x0, zero), xb = select<T>(valid_, v_.f.x1, one);
-        const T ya = select<T>(valid_, v_.f.y0, zero), yb = select<T>(valid_, v_.f.y1, one);
-        lxo_ = select<T>(valid_, v_.lx, one);
-        lyo_ = select<T>(valid_, v_.ly, one);
+        // Invalid lanes (bad input) compute garbage, possibly NaN, that never leaves: every result
+        // is selected by valid_ (nothing below waits for the validity test: short dependency chain).
+        const T hf = v_.f.h, xa = v_.f.x0, xb = v_.f.x1, ya = v_.f.y0, yb = v_.f.y1;
+        lxo_ = v_.lx;
+        lyo_ = v_.ly;
         if (!fixes_) {
             h_ = hf; x0_ = xa; x1_ = xb; lx_ = lxo_; ly_ = lyo_;
             textbook_setup();
             return;
         }
         // work in units of the setup's largest length (the map is scale-invariant): no overflow
-        // of the VOS products (degree 6) for huge or far lights, in float
+        // of the VOS products (degree 6) for huge or far lights, in float. The length is
+        // max(|p - s|_inf, lx, ly), within a factor 3 of the frame's extents, taken from the
+        // inputs so that the scaling does not wait for the frame (short dependency chain).
+        const vec3<T> ds = p - light.s;
+        const T m = vmax(vmax(vmax(abs(ds.x), abs(ds.y)), vmax(abs(ds.z), light.lx)), light.ly);
+        k_ = detail::inverse_power_of_two(m);  // exact scaling where the type allows it (finite for any m)
         const T xc = (xa + xb) * lit<T>(0.5), yc = (ya + yb) * lit<T>(0.5);
-        const T m = vmax(vmax(vmax(abs(xc), abs(yc)), vmax(hf, lxo_)), lyo_);
-        k_ = detail::inverse_power_of_two(m);  // exact scaling where the type allows it
         ik_ = one / k_;
         const T h = hf * k_, x0 = xa * k_, x1 = xb * k_;
         lx_ = lxo_ * k_;
@@ -233,11 +258,27 @@ public:
         r01_ = detail::root(D0s + y1 * y1);
         r10_ = detail::root(D1s + y0 * y0);
         r11_ = detail::root(D1s + y1 * y1);
-        // Omega (one merged VOS atan2), then the half angles the map needs: beta_j, B, e0/2, e1/2,
-        // Omega/2 (normalisations sharing two divisions)
+        // Omega: one merged VOS atan2
         const detail::sin_cos<T> vos_raw =
             detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
         omega_ = lit<T>(2) * detail::atan2_upper(abs(vos_raw.s), vos_raw.c);
+        // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
+        const T xcs = xc * k_, ycs = yc * k_;
+        const T dc2 = xcs * xcs + ycs * ycs + h2;
+        const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
+        const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
+        taylor_ = valid_ && rad2 < tay * tay * dc2;
+        ident_ = valid_ && !taylor_ && !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle)));
+        inv_omega_ = one / select<T>(omega_ > zero, omega_, one);
+        valid_ = valid_ && (taylor_ || ident_ || (omega_ > zero && isfinite(omega_)));
+        if (map) map_setup(vos_raw);
+    }
+
+    /// The sampling constants: beta_j, B, e0/2, e1/2, Omega/2 (normalisations sharing two divisions).
+    RECTSAMPLE_SR_INLINE void map_setup(const detail::sin_cos<T>& vos_raw) {
+        const T zero = lit<T>(0), one = lit<T>(1);
+        const T x0 = x0_, x1 = x1_, y0 = y0_, y1 = y1_, h = h_, h2 = h2_;
+        const T D0s = x0 * x0 + h2, D1s = x1 * x1 + h2;
         const T B0s = h2 + y0 * y0, B1s = h2 + y1 * y1;
         const T B0 = detail::root(B0s), B1 = detail::root(B1s);
         const T y0y1 = y0 * y1, hyy = h2 + y0y1, bb = B0s * B1s;
@@ -248,30 +289,26 @@ public:
         const T rhov = detail::root(vos_raw.s * vos_raw.s + vos_raw.c * vos_raw.c);
         const T tiny = lit<T>(std::numeric_limits<scalar_t<T>>::min());
         const T i01 = one / vmax(rho0 * rho1, tiny), ivB = one / vmax(rhov * B0 * B1, tiny);
-        const T iB = rhov * ivB;  // 1 / (B0 B1)
-        a0_ = y0 * B1 * iB;
-        c0_ = h * B1 * iB;
-        a1_ = y1 * B0 * iB;
-        c1_ = h * B0 * iB;
-        beta_ = {h * ly_ * iB, hyy * iB};  // (sin, cos) of B = beta1 - beta0
+        // 1 / (B0 B1) = rhov ivB; the late factor (ivB) multiplied last
+        a0_ = y0 * B1 * rhov * ivB;
+        c0_ = h * B1 * rhov * ivB;
+        a1_ = y1 * B0 * rhov * ivB;
+        c1_ = h * B0 * rhov * ivB;
+        beta_ = {h * ly_ * rhov * ivB, hyy * rhov * ivB};  // (sin, cos) of B = beta1 - beta0
         e0_ = {N * rho1 * i01, g0 * rho1 * i01};
         e1_ = {N * rho0 * i01, g1 * rho0 * i01};
+        const T iA = one / (lx_ * ly_);  // 1 / lx and 1 / ly sharing one division (for uv)
+        ilx_ = ly_ * iA;
+        ily_ = lx_ * iA;
         // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
         const T irv = B0 * B1 * ivB;  // 1 / rhov
         const detail::sin_cos<T> vos{vos_raw.s * irv, vos_raw.c * irv};
         const detail::sin_cos<T> comp =
             detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_.s, -beta_.c}, e0_), e1_);
         half_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
-        // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
-        const T xcs = xc * k_, ycs = yc * k_;
-        const T dc2 = xcs * xcs + ycs * ycs + h2;
-        const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
-        const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
-        taylor_ = valid_ && rad2 < tay * tay * dc2;
-        ident_ = valid_ && !taylor_ && !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle)));
-        inv_omega_ = one / select<T>(omega_ > zero, omega_, one);
-        valid_ = valid_ && (taylor_ || ident_ || (omega_ > zero && isfinite(omega_)));
     }
+
+public:
 
     /// The same setup in every lane of a packet type T, from a scalar sampler (batch sampling).
     template <class U>
@@ -287,6 +324,7 @@ public:
         h_ = bcast<T>(o.h_), h2_ = bcast<T>(o.h2_), lx_ = bcast<T>(o.lx_), ly_ = bcast<T>(o.ly_);
         r00_ = bcast<T>(o.r00_), r01_ = bcast<T>(o.r01_), r10_ = bcast<T>(o.r10_), r11_ = bcast<T>(o.r11_);
         a0_ = bcast<T>(o.a0_), c0_ = bcast<T>(o.c0_), a1_ = bcast<T>(o.a1_), c1_ = bcast<T>(o.c1_);
+        ilx_ = bcast<T>(o.ilx_), ily_ = bcast<T>(o.ily_);
         beta_ = detail::bcast_sc<T>(o.beta_), e0_ = detail::bcast_sc<T>(o.e0_);
         e1_ = detail::bcast_sc<T>(o.e1_), half_ = detail::bcast_sc<T>(o.half_);
         omega_ = bcast<T>(o.omega_), inv_omega_ = bcast<T>(o.inv_omega_), inv_area_ = bcast<T>(o.inv_area_);
@@ -335,9 +373,6 @@ public:
             Wt = select<T>(sr, fc.c * sc, one);
         }
         X = clamp(X, x0_ * Wt, x1_ * Wt);
-        const T iW = one / Wt;
-        const T x = clamp(X * iW, x0_, x1_);  // x itself (not x0 + a) keeps its precision near the foot
-        const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
         // second component (Urena et al.: sine of the elevation uniform), homogeneous; v and 1 - v mirrored
         const T Ds = X * X + h2_ * (Wt * Wt);  // (x^2 + h^2) Wt^2
         const T D = detail::root(Ds);
@@ -345,8 +380,11 @@ public:
         const T vlo = select<T>(flip_, cu2, u2), vhi = select<T>(flip_, u2, cu2);
         const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
         const T G = detail::root(P * Q), M = D * el.r0 * el.r1;
-        const T inv = one / (G * M);
-        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv * iW;  // h_v D / sqrt(1 - h_v^2)
+        const T GM = G * M, inv = one / (GM * Wt);  // the one division after the first component: 1 / (G M Wt)
+        const T iW = GM * inv;                      // 1 / Wt
+        const T x = clamp(X * iW, x0_, x1_);  // x itself (not x0 + a) keeps its precision near the foot
+        const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
+        const T ym = (P - Q) * lit<T>(0.5) * D * M * inv;  // h_v D / sqrt(1 - h_v^2) = (P - Q) D / (2 G Wt)
         const T y_sr = select<T>(flip_, -ym, ym);
         const T bt = u2 * ly_;  // sec. 3.4: uniform on the light
         const T y = select<T>(taylor_, y0o_ + bt, clamp(y_sr, y0o_, y0o_ + ly_));
@@ -354,7 +392,7 @@ public:
 
         light_sample<T> r;
         r.point = v_.s + v_.ux * (a * ik_) + v_.uy * (b * ik_);
-        T inv_d = G * G * inv * Wt, dist = M * M * inv * iW;
+        T inv_d = G * G * (Wt * Wt) * inv, dist = M * M * inv;  // G Wt / M and M / (G Wt)
         r.pdf = inv_omega_;
         if (any_of<T>(ident_))  // sec. 3.3: D^2 / (lx h (h1 - h0)), the density of x uniform, h_v uniform
             r.pdf = select<T>(ident_, Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR), r.pdf);
@@ -366,54 +404,36 @@ public:
         }
         r.distance = dist * ik_;
         r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
-        r.uv = {a / lx_, b / ly_};
+        r.uv = {vmin(a * ilx_, one), vmin(b * ily_, one)};
         r.valid = valid_;
         return detail::finish(r);
     }
 
     /// Many samples for this one shading point (stratified use): the setup is shared. For float,
-    /// four samples at a time in SSE lanes, by the same code (results equal to sample(u[i])).
+    /// eight (AVX2 builds) or four (SSE) samples at a time in SIMD lanes, by the same code
+    /// (results equal to sample(u[i]) up to the compiler's contraction of a * b + c).
     void sample(const vec2<T>* u, light_sample<T>* out, std::size_t n) const { sample_batch(u, nullptr, out, n); }
 
     /// The batch with 1 - u given by the caller (may be null: then computed from u).
     void sample_batch(const vec2<T>* u, const vec2<T>* cu, light_sample<T>* out, std::size_t n) const {
         std::size_t i = 0;
-#ifdef RECTSAMPLE_HAS_PACK4
         if constexpr (std::is_same<T, float>::value) {
-            if (fixes_ && n >= 4) {
-                using detail::f4;
-                const sr_sampler<f4> w(*this, detail::broadcast_tag{});
-                for (; i + 4 <= n; i += 4) {
-                    const f4 top(one_minus_epsilon<float>()), z(0.0f), f1(1.0f);
-                    const vec2<f4> uu{clamp(f4(u[i].x, u[i + 1].x, u[i + 2].x, u[i + 3].x), z, top),
-                                      clamp(f4(u[i].y, u[i + 1].y, u[i + 2].y, u[i + 3].y), z, top)};
-                    const vec2<f4> cc = cu ? vec2<f4>{f4(cu[i].x, cu[i + 1].x, cu[i + 2].x, cu[i + 3].x),
-                                                      f4(cu[i].y, cu[i + 1].y, cu[i + 2].y, cu[i + 3].y)}
-                                           : vec2<f4>{f1 - uu.x, f1 - uu.y};
-                    const light_sample<f4> r = w.sample_with_complement(uu, cc);
-                    alignas(16) float t[13][4];
-                    const f4* src[13] = {&r.point.x, &r.point.y, &r.point.z, &r.wi.x, &r.wi.y, &r.wi.z,
-                                         &r.distance, &r.pdf, &r.uv.x, &r.uv.y};
-                    for (int c = 0; c < 10; ++c) _mm_store_ps(t[c], src[c]->v);
-                    const int valid = _mm_movemask_ps(r.valid.m);
-                    for (int k = 0; k < 4; ++k) {
-                        light_sample<float>& o = out[i + static_cast<std::size_t>(k)];
-                        o.point = {t[0][k], t[1][k], t[2][k]};
-                        o.wi = {t[3][k], t[4][k], t[5][k]};
-                        o.distance = t[6][k];
-                        o.pdf = t[7][k];
-                        o.uv = {t[8][k], t[9][k]};
-                        o.valid = ((valid >> k) & 1) != 0;
-                    }
-                }
+            if (fixes_) {
+#ifdef RECTSAMPLE_HAS_PACK8
+                if (n >= 16) i = sample_packets<detail::twin<detail::f8>>(u, cu, out, n, i);
+                if (n - i >= 8) i = sample_packets<detail::f8>(u, cu, out, n, i);
+#endif
+#ifdef RECTSAMPLE_HAS_PACK4
+                if (n - i >= 8) i = sample_packets<detail::twin<detail::f4>>(u, cu, out, n, i);
+                if (n - i >= 4) i = sample_packets<detail::f4>(u, cu, out, n, i);
+#endif
             }
         }
-#endif
         for (; i < n; ++i) out[i] = cu ? sample_with_complement(u[i], cu[i]) : sample(u[i]);
     }
 
     /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
-    T pdf(const vec3<T>& wi) const {
+    RECTSAMPLE_SR_INLINE T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> hit = v_.hit(wi);
         const mask_t<T> in = inside(hit);
         if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
@@ -489,6 +509,30 @@ public:
 
 private:
     template <class U> friend class sr_sampler;
+    /// Batch samples [i, i + W k) of sample_batch in packets P of W lanes (float only); returns
+    /// the index of the first sample left.
+    template <class P>
+    std::size_t sample_packets(const vec2<T>* u, const vec2<T>* cu, light_sample<T>* out, std::size_t n, std::size_t i) const {
+        constexpr std::size_t W = value_traits<P>::width;
+        const sr_sampler<P> w(*this, detail::broadcast_tag{});
+        const P top(one_minus_epsilon<float>()), z(0.0f), f1(1.0f);
+        static_assert(sizeof(vec2<float>) == 8 && sizeof(light_sample<float>) == 44 &&
+                          offsetof(light_sample<float>, wi) == 12 && offsetof(light_sample<float>, distance) == 24 &&
+                          offsetof(light_sample<float>, pdf) == 28 && offsetof(light_sample<float>, uv) == 32 &&
+                          offsetof(light_sample<float>, valid) == 40,
+                      "the packet loads and stores assume this layout");
+        for (; i + W <= n; i += W) {
+            vec2<P> uu, cc;
+            detail::load_pairs(&u[i].x, uu.x, uu.y);
+            uu = {clamp(uu.x, z, top), clamp(uu.y, z, top)};
+            if (cu) detail::load_pairs(&cu[i].x, cc.x, cc.y);
+            else cc = {f1 - uu.x, f1 - uu.y};
+            const light_sample<P> r = w.sample_with_complement(uu, cc);
+            const P f[10] = {r.point.x, r.point.y, r.point.z, r.wi.x, r.wi.y, r.wi.z, r.distance, r.pdf, r.uv.x, r.uv.y};
+            detail::store_records(reinterpret_cast<float*>(out + i), f, r.valid);
+        }
+        return i;
+    }
     /// The ray/plane hit as the exact inverse of the forward geometry wi ~ x ux + y uy - h nf:
     /// the dual basis of the stored frame (which is orthonormal only to the rounding of T) and
     /// dot products in the wide type (double for float), so that a grazing float direction
@@ -552,7 +596,7 @@ private:
         using sc = detail::sin_cos<T>;
         const T half = lit<T>(0.5), zero = lit<T>(0);
         const mask_t<T> lo = u1 < half;
-        const sc w = detail::sincos_quadrant(select<T>(lo, u1, cu1) * (omega_ * half));
+        const sc w = detail::sincos_quadrant(select<T>(lo, u1, cu1) * half * omega_);  // (omega_ arrives last)
         const sc o = detail::sc_sub(half_, w);      // Omega/2 minus the directly computed part
         const sc L = detail::sc_select(lo, w, o);   // u Omega / 2
         const sc R = detail::sc_select(lo, o, w);   // (1 - u) Omega / 2
@@ -565,7 +609,7 @@ private:
         const T Kp = select<T>(tp.c >= zero, c1_ * tp.c + a1_ * Sp, c0_ * tm.c - a0_ * Sm);
         const T Km = select<T>(tm.c >= zero, c1_ * tm.c + a1_ * Sm, c0_ * tp.c - a0_ * Sp);
         const T num = Sm * tp.c - tm.c * Sp;  // sin(tau), tau = (theta_- - theta_+)/2
-        const T W = detail::root(lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero));
+        const T W = detail::root(vmax((lit<T>(4) * Sp * Sm) * (Kp * Km), zero));
         return {h_ * num, vmax(W, lit<T>(std::numeric_limits<scalar_t<T>>::min()))};  // x = X / W
     }
 
@@ -630,7 +674,7 @@ private:
     mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
     T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
     T r00_{}, r01_{}, r10_{}, r11_{};
-    T a0_{}, c0_{}, a1_{}, c1_{};
+    T a0_{}, c0_{}, a1_{}, c1_{}, ilx_{}, ily_{};
     detail::sin_cos<T> beta_{}, e0_{}, e1_{}, half_{};
     T omega_{}, inv_omega_{}, inv_area_{};
     T k_{}, ik_{}, lxo_{}, lyo_{}, y0o_{}, tol_x_{}, tol_y_{};

@@ -50,6 +50,10 @@ struct sr_adapter_t {
     sr_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
         return sr_sampler<Compute>(light, p, Fixes ? sr_params::defaults<Target>() : sr_params::nofix());
     }
+    template <class T>
+    T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>&, const vec3<T>& wi) const {
+        return sr_sampler<T>::pdf(light, p, wi, Fixes ? sr_params::defaults<scalar_t<T>>() : sr_params::nofix());
+    }
 };
 using sr_adapter = sr_adapter_t<true>;
 using sr_nofix_adapter = sr_adapter_t<false>;
