@@ -62,38 +62,15 @@ struct make_aa_memo {  // the memo's literal disks
 };
 
 // --- draw policies: call f(sample, weight) for each of the nx * ny samples; next() gives jitter in [0,1)^2
-/// sample(u) on jittered strata of the unit square: weight 1 / (N pdf).
+/// sample(u) on jittered strata of the unit square: weight 1 / (N pdf). Samplers with a batch
+/// entry point (sr, sr-nofix, sr-cos: SIMD across the samples of one shading point) are driven
+/// through it by stratify.hpp.
 struct draw_stratified {
     template <class S, class Next, class F>
     static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
         rectsample::sample_stratified(s, nx, ny, next, [&](const sample_t& ls, T w) {
             if (ls.valid) f(ls, w / ls.pdf);
         });
-    }
-};
-/// Jittered strata as draw_stratified, through the sampler's batch entry point
-/// sample(const vec2*, light_sample*, n) (one shading point, many samples: vectorised across
-/// samples by sr.hpp), in chunks of 64.
-struct draw_batch {
-    template <class S, class Next, class F>
-    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
-        constexpr int chunk = 64;
-        vec2_t u[chunk];
-        sample_t out[chunk];
-        const T w = T(1) / T(nx * ny);
-        int k = 0;
-        auto flush = [&] {
-            s.sample(u, out, static_cast<std::size_t>(k));
-            for (int q = 0; q < k; ++q)
-                if (out[q].valid) f(out[q], w / out[q].pdf);
-            k = 0;
-        };
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-                u[k++] = rectsample::stratum(i, j, nx, ny, next());
-                if (k == chunk) flush();
-            }
-        if (k > 0) flush();
     }
 };
 /// sample(i, j, xi) -> light_sample (the method stratifies itself): weight 1 / (N pdf).
@@ -142,9 +119,9 @@ struct method {
 
 // --- the methods: one line each ----------------------------------------------------------
 struct area_method : method<rectsample::area_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "area"; };
-struct sr_method : method<rectsample::sr_sampler<T>, make_p, draw_batch> { static constexpr const char* name = "sr"; };
-struct sr_nofix_method : method<rectsample::sr_sampler<T>, make_sr_nofix, draw_batch> { static constexpr const char* name = "sr-nofix"; };
-struct sr_cos_method : method<rectsample::sr_cos_sampler<T>, make_p_normal, draw_batch> { static constexpr const char* name = "sr-cos"; };
+struct sr_method : method<rectsample::sr_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "sr"; };
+struct sr_nofix_method : method<rectsample::sr_sampler<T>, make_sr_nofix, draw_stratified> { static constexpr const char* name = "sr-nofix"; };
+struct sr_cos_method : method<rectsample::sr_cos_sampler<T>, make_p_normal, draw_stratified> { static constexpr const char* name = "sr-cos"; };
 struct as_method : method<rectsample::as_sampler<T>, make_p_grid, draw_all> { static constexpr const char* name = "as"; };
 struct as_progressive_method : method<rectsample::as_progressive_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "as-progressive"; };
 struct aa_method : method<rectsample::aa_sampler<T>, make_aa, draw_weighted, true> { static constexpr const char* name = "aa"; };
