@@ -233,9 +233,17 @@ private:
         // inputs so that the scaling does not wait for the frame (short dependency chain).
         const vec3<T> ds = p - light.s;
         const T m = vmax(vmax(vmax(abs(ds.x), abs(ds.y)), vmax(abs(ds.z), light.lx)), light.ly);
-        k_ = detail::inverse_power_of_two(m);  // exact scaling where the type allows it (finite for any m)
+        // Scaling by a power of two is exact, so it changes no result; it is needed only where
+        // the degree-12 products (|VOS|^2) could leave the range of T, i.e. m outside
+        // [2^-8, 2^8] (2^-96 .. 2^96 for float): the common case skips it (a predictable branch).
+        k_ = one;
+        ik_ = one;
+        const mask_t<T> rescale = !(m >= lit<T>(0x1p-8)) || m > lit<T>(0x1p8);
+        if (any_of<T>(rescale)) {
+            k_ = select<T>(rescale, detail::inverse_power_of_two(m), one);  // finite for any m
+            ik_ = one / k_;
+        }
         const T xc = (xa + xb) * lit<T>(0.5), yc = (ya + yb) * lit<T>(0.5);
-        ik_ = one / k_;
         const T h = hf * k_, x0 = xa * k_, x1 = xb * k_;
         lx_ = lxo_ * k_;
         ly_ = lyo_ * k_;
@@ -267,10 +275,13 @@ private:
         const T dc2 = xcs * xcs + ycs * ycs + h2;
         const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
         const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
-        taylor_ = valid_ && rad2 < tay * tay * dc2;
-        ident_ = valid_ && !taylor_ && !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle)));
-        inv_omega_ = one / select<T>(omega_ > zero, omega_, one);
-        valid_ = valid_ && (taylor_ || ident_ || (omega_ > zero && isfinite(omega_)));
+        using M = mask_t<T>;
+        taylor_ = mask_and<M>(valid_, rad2 < tay * tay * dc2);
+        ident_ = mask_and<M>(mask_and<M>(valid_, !taylor_),
+                             !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle))));
+        const M omega_ok = mask_and<M>(omega_ > zero, isfinite(omega_));
+        inv_omega_ = one / select<T>(omega_ok, omega_, one);
+        valid_ = mask_and<M>(valid_, mask_or<M>(mask_or<M>(taylor_, ident_), omega_ok));
         if (map) map_setup(vos_raw);
     }
 
@@ -368,7 +379,11 @@ public:
             const detail::sin_cos<T> fc = first_component(u1, cu1);  // (X, W)
             // bring (X, W) to magnitude ~1 (exactly, by a power of two, for scalars): the
             // products below have degree up to 6 and W alone can be 1e-7 at glancing angles
-            const T sc = detail::inverse_power_of_two(vmax(abs(fc.s), fc.c));
+            // (exact and result-neutral like the setup's scaling; skipped while (X, W) is near 1)
+            const T mw = vmax(abs(fc.s), fc.c);
+            const mask_t<T> rescale = !(mw >= lit<T>(0x1p-8)) || mw > lit<T>(0x1p8);
+            T sc = one;
+            if (any_of<T>(rescale)) sc = select<T>(rescale, detail::inverse_power_of_two(mw), one);
             X = select<T>(sr, fc.s * sc, X);
             Wt = select<T>(sr, fc.c * sc, one);
         }
@@ -438,7 +453,7 @@ public:
         const mask_t<T> in = inside(hit);
         if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
         T pdf = inv_omega_;
-        if (any_of<T>(in && (taylor_ || ident_))) {  // densities that depend on the hit: the precise one
+        if (any_of<T>(mask_and<mask_t<T>>(in, mask_or<mask_t<T>>(taylor_, ident_)))) {  // densities that depend on the hit: the precise one
             const foot_hit fh = wide_hit(wi);
             const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * lxo_ * lyo_);
             const T x = clamp(fh.x * k_, x0_, x1_);
@@ -447,7 +462,7 @@ public:
             const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
             pdf = select<T>(taylor_, pa, select<T>(ident_, pi, pdf));
         }
-        return select<T>(in && isfinite(pdf), pdf, lit<T>(0));
+        return select<T>(mask_and<mask_t<T>>(in, isfinite(pdf)), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
@@ -580,14 +595,17 @@ private:
     /// The hit is on the light up to the rounding of the hit itself, so that directions sampled on
     /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit
     /// amplifies by 1/cos(theta') = t/h (glancing directions).
-    mask_t<T> inside(const detail::plane_hit<T>& hit) const {
+    RECTSAMPLE_SR_INLINE mask_t<T> inside(const detail::plane_hit<T>& hit) const {
         // tolerance tol + 8 eps |coordinate| t / h, compared after multiplying through by h > 0
-        const T h = select<T>(v_.f.valid, v_.f.h, lit<T>(1));
+        // (valid_ implies h > 0; invalid lanes compare garbage and are masked)
+        const T h = v_.f.h;
         const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t;
         const T tx = tol_x_ * h + amp * abs(hit.a + v_.f.x0), ty = tol_y_ * h + amp * abs(hit.b + v_.f.y0);
         const T ah = hit.a * h, bh = hit.b * h;
-        return valid_ && v_.f.valid && hit.cos_light > lit<T>(0) && isfinite(hit.t) && ah >= -tx &&
-               ah <= lxo_ * h + tx && bh >= -ty && bh <= lyo_ * h + ty;
+        using M = mask_t<T>;
+        const M front = mask_and<M>(mask_and<M>(valid_, hit.cos_light > lit<T>(0)), isfinite(hit.t));
+        const M in_x = mask_and<M>(ah >= -tx, ah <= lxo_ * h + tx), in_y = mask_and<M>(bh >= -ty, bh <= lyo_ * h + ty);
+        return mask_and<M>(front, mask_and<M>(in_x, in_y));
     }
 
     /// x(u) = X / W: the abscissa where the strip [x0, x] subtends u Omega (half-angle form of

@@ -68,6 +68,17 @@ template <class T> bool any_of(const mask_t<T>& m) { return value_traits<T>::any
 template <class T> bool all_of(const mask_t<T>& m) { return value_traits<T>::all(m); }
 template <class T> bool none_of(const mask_t<T>& m) { return !value_traits<T>::any(m); }
 
+/// Mask and / or evaluating both sides: for bool masks `&&` and `||` short-circuit, which
+/// compiles to jumps (mispredicted on data-dependent regime tests, and in the way of scheduling).
+template <class M> M mask_and(const M& a, const M& b) {
+    if constexpr (std::is_same<M, bool>::value) return static_cast<bool>(static_cast<unsigned>(a) & static_cast<unsigned>(b));
+    else return a && b;
+}
+template <class M> M mask_or(const M& a, const M& b) {
+    if constexpr (std::is_same<M, bool>::value) return static_cast<bool>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
+    else return a || b;
+}
+
 template <class T> T vmin(const T& a, const T& b) { return select<T>(b < a, b, a); }
 template <class T> T vmax(const T& a, const T& b) { return select<T>(a < b, b, a); }
 /// Clamp to [lo, hi]; a NaN input becomes lo.

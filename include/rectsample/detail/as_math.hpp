@@ -25,21 +25,14 @@ template <class T>
 RECTSAMPLE_AS_INLINE T as_sel(const mask_t<T>& m, const T& a, const T& b) {
     return select<T>(m, a, b);
 }
-/// Mask and / or without short-circuit jumps (for bool masks `&&` and `||` compile to
-/// branches, which mispredict on AS's data-dependent regime tests).
+/// Mask and / or without short-circuit jumps (value.hpp's mask_and / mask_or).
 template <class M>
 RECTSAMPLE_AS_INLINE M as_and(const M& a, const M& b) {
-    if constexpr (std::is_same<M, bool>::value)
-        return static_cast<bool>(static_cast<unsigned>(a) & static_cast<unsigned>(b));
-    else
-        return a && b;
+    return mask_and(a, b);
 }
 template <class M>
 RECTSAMPLE_AS_INLINE M as_or(const M& a, const M& b) {
-    if constexpr (std::is_same<M, bool>::value)
-        return static_cast<bool>(static_cast<unsigned>(a) | static_cast<unsigned>(b));
-    else
-        return a || b;
+    return mask_or(a, b);
 }
 // min / max / clamp written as the patterns compilers turn into minss / maxss for scalars
 // (through a generic select they become jumps); packets use select.
