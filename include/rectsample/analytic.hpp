@@ -3,7 +3,8 @@
 // solid_angle: Van Oosterom & Strackee 1983 (IEEE TBME 30(2)), eq. 8, on two triangles, or on
 // the four quadrants about the foot of p when it lies over the light.
 // projected_solid_angle: Lambert's polygon formula (Arvo 1995 thesis, eq. 3.11), with the
-// light clipped against the receiver's horizon. Templated on the scalar: use long double
+// light clipped against the receiver's horizon; the receiver normal is expressed in the
+// light's frame made exactly orthonormal (orthonormal_light). Templated on the scalar: use long double
 // for references. solid_angle also takes packets; the irradiance (a clipping loop) is scalar.
 #pragma once
 
@@ -21,6 +22,18 @@ T vos_triangle(const vec3<T>& a, const vec3<T>& b, const vec3<T>& c, const T& tr
     const T la = length(a), lb = length(b), lc = length(c);
     const T den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
     return lit<T>(2) * atan2(abs(triple), den);
+}
+/// The light with its frame made exactly orthonormal in T, around the stored normal: the plane
+/// is the one through s with normal n (what every setup measures heights against), the edges
+/// are the stored ones projected into it (Gram-Schmidt in the order n, ux, uy, which keeps the
+/// frame's orientation).
+template <class T>
+rect<T> orthonormal_light(const rect<T>& light) {
+    rect<T> L = light;
+    L.n = normalize(L.n);
+    L.ux = normalize(L.ux - L.n * dot(L.ux, L.n));
+    L.uy = normalize(L.uy - L.n * dot(L.uy, L.n) - L.ux * dot(L.uy, L.ux));
+    return L;
 }
 }  // namespace detail
 
@@ -55,8 +68,15 @@ T projected_solid_angle(const rect<T>& light, const vec3<T>& p, const vec3<T>& n
     const T ln = length(normal);
     if (!f.valid || !(ln > T(0)) || !std::isfinite(ln)) return T(0);
     const vec3<T> nw = normalize(normal);
-    // receiver normal in the light's frame (ux, uy, nf); corners relative to p in that frame
-    const vec3<T> m{dot(nw, light.ux), dot(nw, light.uy), dot(nw, f.nf)};
+    // Corners relative to p in the light's frame (ux, uy, nf) as every sampler sees them
+    // (make_local_frame), and the receiver normal in that frame made exactly orthonormal: a frame
+    // stored in a lower precision (a float light cast to long double) is orthonormal only to that
+    // rounding, and dot products with it would mix ~1e-7 of the in-plane directions into the
+    // out-of-plane component, which near the light's plane (h ~ 1e-6) is all of the irradiance.
+    rect<T> o = light;
+    o.n = f.nf;
+    o = detail::orthonormal_light(o);
+    const vec3<T> m{dot(nw, o.ux), dot(nw, o.uy), dot(nw, o.n)};
     std::array<vec3<T>, 4> v{{{f.x0, f.y0, -f.h}, {f.x1, f.y0, -f.h}, {f.x1, f.y1, -f.h}, {f.x0, f.y1, -f.h}}};
     // Sutherland-Hodgman against the horizon dot(w, m) >= 0
     std::array<vec3<T>, 8> q{};

@@ -164,11 +164,7 @@ bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_
 /// only to T's rounding, which at grazing incidence would otherwise dominate the comparison.
 template <class T>
 rect<ld> reference_light(const rect<T>& light) {
-    rect<ld> L = rect_cast<ld>(light);
-    L.n = normalize(L.n);
-    L.ux = normalize(L.ux - L.n * dot(L.ux, L.n));
-    L.uy = cross(L.n, L.ux);
-    return L;
+    return rectsample::detail::orthonormal_light(rect_cast<ld>(light));  // analytic.hpp
 }
 
 /// Samplers whose density is piecewise (stratified mixtures) may expose where it jumps, as
