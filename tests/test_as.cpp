@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <rectsample/analytic.hpp>
 #include <rectsample/as.hpp>
@@ -234,7 +235,13 @@ TEMPLATE_TEST_CASE("as (stratified): pdf equals the long-double mixture density,
                     const light_inverse<T> inv = S.invert(a.wi);
                     REQUIRE(inv.valid);
                     REQUIRE(std::abs(double(inv.u.x - u.x)) + std::abs(double(inv.u.y - u.y)) <= 4e-3);
-                    REQUIRE(rel(S.pdf(a.wi), a.pdf) <= 1e-3);
+                    // pdf by direction re-finds the point from a rounded direction: at grazing
+                    // incidence (cos theta' = 1.5e-5 occurs in this bank) the hit moves by eps / cos,
+                    // so the tolerance follows that conditioning, as in the harness (checks.hpp (2))
+                    const double cos_l = double(make_local_frame(s.light, s.p).h) / double(a.distance);
+                    const double eps = double(std::numeric_limits<T>::epsilon());
+                    INFO("cos theta' " << cos_l << ", pdf by direction " << S.pdf(a.wi) << ", sample's " << a.pdf);
+                    REQUIRE(rel(S.pdf(a.wi), a.pdf) <= std::max(1e-3, 64 * eps * (1 + 1 / cos_l)));
                 }
                 ++checked;
             }
