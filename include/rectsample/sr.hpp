@@ -449,8 +449,7 @@ public:
 
     /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
     RECTSAMPLE_SR_INLINE T pdf(const vec3<T>& wi) const {
-        const detail::plane_hit<T> hit = v_.hit(wi);
-        const mask_t<T> in = inside(hit);
+        const mask_t<T> in = inside_direction(wi);
         if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
         T pdf = inv_omega_;
         if (any_of<T>(mask_and<mask_t<T>>(in, mask_or<mask_t<T>>(taylor_, ident_)))) {  // densities that depend on the hit: the precise one
@@ -605,6 +604,23 @@ private:
         using M = mask_t<T>;
         const M front = mask_and<M>(mask_and<M>(valid_, hit.cos_light > lit<T>(0)), isfinite(hit.t));
         const M in_x = mask_and<M>(ah >= -tx, ah <= lxo_ * h + tx), in_y = mask_and<M>(bh >= -ty, bh <= lyo_ * h + ty);
+        return mask_and<M>(front, mask_and<M>(in_x, in_y));
+    }
+
+    /// inside(hit) for the hit of wi, without the ray/plane division t = h / cos theta': both
+    /// sides of each comparison multiplied by cos^2 > 0 (c t = h, c |x| = h |wi.ux|), so the
+    /// same test and the same tolerance (pdf() needs only this mask, not the hit).
+    RECTSAMPLE_SR_INLINE mask_t<T> inside_direction(const vec3<T>& wi) const {
+        const T c = -dot(wi, v_.f.nf), h = v_.f.h;  // cos theta' at the light; front side: c > 0
+        const T px = dot(wi, v_.ux), py = dot(wi, v_.uy);
+        const T hx = h * px, hy = h * py;  // x c and y c for the hit (x, y)
+        const T hc = h * c, hc2 = hc * c;
+        const T e8h = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * h;
+        const T ax = hc * (hx - v_.f.x0 * c), by = hc * (hy - v_.f.y0 * c);  // a h c^2, b h c^2
+        const T tx = tol_x_ * hc2 + e8h * abs(hx), ty = tol_y_ * hc2 + e8h * abs(hy);
+        using M = mask_t<T>;
+        const M front = mask_and<M>(mask_and<M>(valid_, c > lit<T>(0)), isfinite(c));
+        const M in_x = mask_and<M>(ax >= -tx, ax <= lxo_ * hc2 + tx), in_y = mask_and<M>(by >= -ty, by <= lyo_ * hc2 + ty);
         return mask_and<M>(front, mask_and<M>(in_x, in_y));
     }
 
