@@ -524,3 +524,25 @@ TEST_CASE("sr: the sampler-free pdf by direction equals the sampler's pdf", "[sr
     INFO("compared " << compared << " directions, " << nonzero << " on the light");
     REQUIRE(nonzero > compared / 3);
 }
+
+TEST_CASE("sr: pdf by direction of a direction grazing a far light is 0, never negative (fuzzer find)", "[sr]") {
+    // libFuzzer (fuzz/fuzz_samplers.cpp, 2026-12-16): a light 1e12 away seen edge-on and a
+    // non-unit direction whose cos theta' is ~1e-42; the ray/plane distance h / cos overflows.
+    // The float inside test once accepted it and the sec. 3.4 density from the wide hit, which
+    // saw the back side, came out negative.
+    const rect_result<float> r = make_rect<float>({-0.0001220767298946157f, 733097295872.0f, 909135052800.0f},
+                                                  {1.2012463072863522e-11f, -3.2891969855251835e-13f, -0.0001220703125f},
+                                                  {1.401298464324817e-45f, -0.0003542378544807434f, 7.672214189563198e-39f});
+    if (!r) {
+        SUCCEED("degenerate in this build's make_rect: nothing to sample");
+        return;
+    }
+    const vec3<float> p{-2.526182322576015e-32f, 1.401298464324817e-45f, 824734384128.0f};
+    const vec3<float> w{1.7055932284498797e-38f, -0.00016212464834097773f, 2.382207389352189e-43f};
+    const sr_sampler<float> s(r.value, p);
+    const float q = s.pdf(w), qs = sr_sampler<float>::pdf(r.value, p, w);
+    REQUIRE(std::isfinite(q));
+    REQUIRE(q >= 0);
+    REQUIRE(std::isfinite(qs));
+    REQUIRE(qs >= 0);
+}

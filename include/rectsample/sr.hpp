@@ -461,7 +461,9 @@ public:
             const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
             pdf = select<T>(taylor_, pa, select<T>(ident_, pi, pdf));
         }
-        return select<T>(mask_and<mask_t<T>>(in, isfinite(pdf)), pdf, lit<T>(0));
+        // (> 0 also drops a fallback density whose wide-precision hit disagrees about the side
+        // for a direction grazing the plane: such a direction misses the light)
+        return select<T>(mask_and<mask_t<T>>(in, mask_and<mask_t<T>>(isfinite(pdf), pdf > lit<T>(0))), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
@@ -619,7 +621,9 @@ private:
         const T ax = hc * (hx - v_.f.x0 * c), by = hc * (hy - v_.f.y0 * c);  // a h c^2, b h c^2
         const T tx = tol_x_ * hc2 + e8h * abs(hx), ty = tol_y_ * hc2 + e8h * abs(hy);
         using M = mask_t<T>;
-        const M front = mask_and<M>(mask_and<M>(valid_, c > lit<T>(0)), isfinite(c));
+        // (inside(hit) also asks for a finite t = h / c: here h <= c max, without dividing)
+        const T big = lit<T>(std::numeric_limits<scalar_t<T>>::max());
+        const M front = mask_and<M>(mask_and<M>(valid_, c > lit<T>(0)), mask_and<M>(isfinite(c), h <= c * big));
         const M in_x = mask_and<M>(ax >= -tx, ax <= lxo_ * hc2 + tx), in_y = mask_and<M>(by >= -ty, by <= lyo_ * hc2 + ty);
         return mask_and<M>(front, mask_and<M>(in_x, in_y));
     }
