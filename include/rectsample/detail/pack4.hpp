@@ -19,7 +19,7 @@ namespace detail {
 
 struct mask4 {
     __m128 m;
-    mask4() : m(_mm_setzero_ps()) {}
+    mask4() = default;  // uninitialised, like bool: no zeroing stores in the hot loops
     explicit mask4(__m128 v) : m(v) {}
     explicit mask4(bool b) : m(_mm_castsi128_ps(_mm_set1_epi32(b ? -1 : 0))) {}
     friend mask4 operator&&(const mask4& a, const mask4& b) { return mask4(_mm_and_ps(a.m, b.m)); }
@@ -31,7 +31,7 @@ struct mask4 {
 
 struct f4 {
     __m128 v;
-    f4() : v(_mm_setzero_ps()) {}
+    f4() = default;  // uninitialised, like float: no zeroing stores in the hot loops
     f4(float x) : v(_mm_set1_ps(x)) {}  // NOLINT: broadcast, like a scalar
     explicit f4(__m128 x) : v(x) {}
     f4(float a, float b, float c, float d) : v(_mm_setr_ps(a, b, c, d)) {}

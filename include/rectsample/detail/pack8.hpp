@@ -19,7 +19,7 @@ namespace detail {
 
 struct mask8 {
     __m256 m;
-    mask8() : m(_mm256_setzero_ps()) {}
+    mask8() = default;  // uninitialised, like bool: no zeroing stores in the hot loops
     explicit mask8(__m256 v) : m(v) {}
     explicit mask8(bool b) : m(_mm256_castsi256_ps(_mm256_set1_epi32(b ? -1 : 0))) {}
     friend mask8 operator&&(const mask8& a, const mask8& b) { return mask8(_mm256_and_ps(a.m, b.m)); }
@@ -31,7 +31,7 @@ struct mask8 {
 
 struct f8 {
     __m256 v;
-    f8() : v(_mm256_setzero_ps()) {}
+    f8() = default;  // uninitialised, like float: no zeroing stores in the hot loops
     f8(float x) : v(_mm256_set1_ps(x)) {}  // NOLINT: broadcast, like a scalar
     explicit f8(__m256 x) : v(x) {}
     static f8 load(const float* p) { return f8(_mm256_loadu_ps(p)); }
