@@ -220,12 +220,13 @@ struct integrator_base {
         h.ns = ns;
         h.tri = &tri;
         h.mat = &s.materials[static_cast<size_t>(tri.material)];
-        h.albedo = h.mat->base_color;
+        // glTF base colour: factor x texture x COLOR_0
+        h.albedo = mul(h.mat->base_color, s.colors[tri.v[0]] * w + s.colors[tri.v[1]] * u + s.colors[tri.v[2]] * v);
         if (h.mat->base_texture >= 0) {
             const auto& uvs = h.mat->base_texcoord == 1 ? s.uv1 : s.uv0;
             const v2 ta = uvs[tri.v[0]], tb = uvs[tri.v[1]], tc = uvs[tri.v[2]];
             const v2 uv{ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
-            h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(uv));
+            h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(uv, h.mat->base_sampler));
         }
         return true;
     }

@@ -239,6 +239,24 @@ std::vector<v2> read_vec2(const tinygltf::Model& m, int index, const std::string
     return out;
 }
 
+/// COLOR_0: VEC3 or VEC4 (alpha ignored), float or normalized unsigned byte / short; linear RGB.
+std::vector<v3> read_color(const tinygltf::Model& m, int index, const std::string& what) {
+    const accessor_view v = view_accessor(m, index, what);
+    const bool type_ok = v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+                         (v.normalized && (v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                           v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
+    if ((v.components != 3 && v.components != 4) || !type_ok)
+        throw scene_error(what + ": expected a VEC3 or VEC4 accessor of floats or normalized unsigned bytes/shorts");
+    std::vector<v3> out(v.count);
+    for (size_t i = 0; i < v.count; ++i) {
+        v3 c{static_cast<float>(read_component(v, i, 0)), static_cast<float>(read_component(v, i, 1)),
+             static_cast<float>(read_component(v, i, 2))};
+        if (!finite3(c)) throw scene_error(what + ": colour " + std::to_string(i) + " is not finite");
+        out[i] = vmax3(vmin3(c, {1.f, 1.f, 1.f}), {0.f, 0.f, 0.f});
+    }
+    return out;
+}
+
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int index, const std::string& what) {
     const accessor_view v = view_accessor(m, index, what);
     if (v.components != 1 || v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT || v.normalized)
@@ -320,6 +338,52 @@ struct loader {
         return id;
     }
 
+    /// The glTF sampler of texture reference `ti` and its KHR_texture_transform (whose texCoord,
+    /// when present, overrides the reference's).
+    texture_sampler sampler_for(const tinygltf::TextureInfo& ti, int& texcoord, const std::string& what) const {
+        texture_sampler r;
+        const int si = m.textures[static_cast<size_t>(ti.index)].sampler;
+        if (si >= 0) {
+            if (static_cast<size_t>(si) >= m.samplers.size())
+                throw scene_error(what + ": sampler index " + std::to_string(si) + " out of range");
+            const tinygltf::Sampler& smp = m.samplers[static_cast<size_t>(si)];
+            auto wrap = [](int w) {
+                if (w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return texture_sampler::wrap::clamp;
+                if (w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return texture_sampler::wrap::mirror;
+                return texture_sampler::wrap::repeat;
+            };
+            r.wrap_s = wrap(smp.wrapS);
+            r.wrap_t = wrap(smp.wrapT);
+            r.nearest = smp.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+        }
+        auto ext = ti.extensions.find("KHR_texture_transform");
+        if (ext != ti.extensions.end()) {
+            const tinygltf::Value& x = ext->second;
+            auto pair = [&](const char* key, double a, double b) {
+                std::array<double, 2> v{a, b};
+                if (x.Has(key)) {
+                    const tinygltf::Value& arr = x.Get(key);
+                    if (!arr.IsArray() || arr.ArrayLen() != 2 || !arr.Get(0).IsNumber() || !arr.Get(1).IsNumber())
+                        throw scene_error(what + ": KHR_texture_transform." + key + " must be two numbers");
+                    v = {arr.Get(0).GetNumberAsDouble(), arr.Get(1).GetNumberAsDouble()};
+                }
+                return v;
+            };
+            const std::array<double, 2> off = pair("offset", 0.0, 0.0), sc = pair("scale", 1.0, 1.0);
+            const double rot = number(x, "rotation", 0.0);
+            if (!std::isfinite(off[0]) || !std::isfinite(off[1]) || !std::isfinite(sc[0]) || !std::isfinite(sc[1]) ||
+                !std::isfinite(rot))
+                throw scene_error(what + ": KHR_texture_transform has a non-finite value");
+            // the extension's matrix: translation(offset) x rotation(rotation) x scale(scale),
+            // rotation = ((cos, sin), (-sin, cos)) acting on (u, v)
+            const double c = std::cos(rot), sn = std::sin(rot);
+            const double mm[6] = {c * sc[0], sn * sc[1], off[0], -sn * sc[0], c * sc[1], off[1]};
+            for (int k = 0; k < 6; ++k) r.m[k] = static_cast<float>(mm[k]);
+            if (x.Has("texCoord") && x.Get("texCoord").IsInt()) texcoord = x.Get("texCoord").GetNumberAsInt();
+        }
+        return r;
+    }
+
     void load_materials() {
         for (size_t i = 0; i < m.materials.size(); ++i) {
             const tinygltf::Material& gm = m.materials[i];
@@ -328,8 +392,11 @@ struct loader {
             const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
             if (bc.size() >= 3) mat.base_color = {float(bc[0]), float(bc[1]), float(bc[2])};
             mat.base_color = vmax3(vmin3(mat.base_color, {1.f, 1.f, 1.f}), {0.f, 0.f, 0.f});
-            mat.base_texture = texture_for(gm.pbrMetallicRoughness.baseColorTexture.index, "material '" + mat.name + "'");
-            mat.base_texcoord = gm.pbrMetallicRoughness.baseColorTexture.texCoord;
+            const tinygltf::TextureInfo& bt = gm.pbrMetallicRoughness.baseColorTexture;
+            mat.base_texture = texture_for(bt.index, "material '" + mat.name + "'");
+            mat.base_texcoord = bt.texCoord;
+            if (mat.base_texture >= 0)
+                mat.base_sampler = sampler_for(bt, mat.base_texcoord, "material '" + mat.name + "' baseColorTexture");
             double strength = 1.0;
             auto ext = gm.extensions.find("KHR_materials_emissive_strength");
             if (ext != gm.extensions.end()) strength = number(ext->second, "emissiveStrength", 1.0);
@@ -364,6 +431,7 @@ struct loader {
             s.normals.push_back(L.shape.n);
             s.uv0.push_back({0.f, 0.f});
             s.uv1.push_back({0.f, 0.f});
+            s.colors.push_back({1.f, 1.f, 1.f});
         }
         const auto mi = static_cast<std::int32_t>(s.materials.size() - 1);
         s.triangles.push_back({{base, base + 1, base + 2}, mi, light_index});
@@ -458,6 +526,11 @@ struct loader {
                 uv[k] = read_vec2(m, it->second, label + " TEXCOORD_" + std::to_string(k));
                 if (uv[k].size() != pos.size()) throw scene_error(label + ": TEXCOORD count differs from POSITION count");
             }
+        std::vector<v3> col;
+        if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
+            col = read_color(m, it->second, label + " COLOR_0");
+            if (col.size() != pos.size()) throw scene_error(label + ": COLOR_0 count differs from POSITION count");
+        }
         std::vector<std::uint32_t> idx;
         if (p.indices >= 0) {
             idx = read_indices(m, p.indices, label + " indices");
@@ -491,6 +564,7 @@ struct loader {
             s.normals.push_back(n);
             s.uv0.push_back(uv[0].empty() ? v2{0.f, 0.f} : uv[0][i]);
             s.uv1.push_back(uv[1].empty() ? v2{0.f, 0.f} : uv[1][i]);
+            s.colors.push_back(col.empty() ? v3{1.f, 1.f, 1.f} : col[i]);
         }
         const size_t first = s.triangles.size();
         auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -625,18 +699,43 @@ bool read_file(const std::string& path, std::vector<unsigned char>& data) {
 
 }  // namespace
 
-v3 texture::lookup(v2 uv) const {
+namespace {
+/// Texel index i of an axis of n texels under a wrap mode.
+size_t wrap_texel(long i, long n, texture_sampler::wrap w) {
+    switch (w) {
+        case texture_sampler::wrap::clamp: return static_cast<size_t>(std::min(std::max(i, 0L), n - 1));
+        case texture_sampler::wrap::mirror: {
+            const long k = ((i % (2 * n)) + 2 * n) % (2 * n);
+            return static_cast<size_t>(k < n ? k : 2 * n - 1 - k);
+        }
+        default: return static_cast<size_t>(((i % n) + n) % n);
+    }
+}
+/// A coordinate brought into a small range that the wrap mode maps the same way (so that the
+/// texel index fits a long whatever the uv): one period for repeat, two for mirror.
+float reduce_coord(float t, texture_sampler::wrap w) {
+    switch (w) {
+        case texture_sampler::wrap::clamp: return std::min(std::max(t, -1.f), 2.f);
+        case texture_sampler::wrap::mirror: return t - 2.f * std::floor(0.5f * t);
+        default: return t - std::floor(t);
+    }
+}
+}  // namespace
+
+v3 texture::lookup(v2 uv, const texture_sampler& smp) const {
     if (width <= 0 || height <= 0) return {1.f, 1.f, 1.f};
-    float x = uv.x * float(width) - 0.5f, y = uv.y * float(height) - 0.5f;
-    if (!std::isfinite(x) || !std::isfinite(y)) return {1.f, 1.f, 1.f};
-    const float fx = std::floor(x), fy = std::floor(y);
-    const float tx = x - fx, ty = y - fy;
-    auto wrap = [](long i, int n) { return static_cast<size_t>(((i % n) + n) % n); };
-    const long ix = static_cast<long>(fx), iy = static_cast<long>(fy);
+    uv = smp.transform(uv);
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return {1.f, 1.f, 1.f};
+    const float x = reduce_coord(uv.x, smp.wrap_s) * float(width), y = reduce_coord(uv.y, smp.wrap_t) * float(height);
+    const long w = width, h = height;
     auto at = [&](long i, long j) {
-        const size_t k = (wrap(j, height) * static_cast<size_t>(width) + wrap(i, width)) * 3;
+        const size_t k = (wrap_texel(j, h, smp.wrap_t) * static_cast<size_t>(width) + wrap_texel(i, w, smp.wrap_s)) * 3;
         return v3{rgb[k], rgb[k + 1], rgb[k + 2]};
     };
+    if (smp.nearest) return at(static_cast<long>(std::floor(x)), static_cast<long>(std::floor(y)));
+    const float fx = std::floor(x - 0.5f), fy = std::floor(y - 0.5f);
+    const float tx = x - 0.5f - fx, ty = y - 0.5f - fy;
+    const long ix = static_cast<long>(fx), iy = static_cast<long>(fy);
     return (at(ix, iy) * (1 - tx) + at(ix + 1, iy) * tx) * (1 - ty) + (at(ix, iy + 1) * (1 - tx) + at(ix + 1, iy + 1) * tx) * ty;
 }
 
@@ -668,7 +767,7 @@ scene load_gltf(const std::string& path, const load_options& opt) {
             if (!line.empty()) s.warnings.push_back("tinygltf: " + line);
     }
     for (const std::string& e : model.extensionsRequired)
-        if (e != "KHR_materials_emissive_strength" && e != "EXT_lights_area")
+        if (e != "KHR_materials_emissive_strength" && e != "EXT_lights_area" && e != "KHR_texture_transform")
             throw scene_error(path + ": requires unsupported extension " + e);
     for (const auto& b : model.buffers)
         if (b.data.empty() && !b.uri.empty()) throw scene_error(path + ": buffer '" + b.uri + "' could not be loaded");

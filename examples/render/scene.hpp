@@ -24,20 +24,31 @@ struct scene_error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-/// Linear RGB texture, repeat wrap, bilinear lookup.
+/// How a material samples a texture: the glTF sampler (wrap modes, magnification filter) and
+/// KHR_texture_transform (uv' = M (u, v, 1), M = translation x rotation x scale).
+struct texture_sampler {
+    enum class wrap { repeat, clamp, mirror };
+    wrap wrap_s = wrap::repeat, wrap_t = wrap::repeat;
+    bool nearest = false;                        ///< magFilter NEAREST (else bilinear)
+    float m[6] = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f};  ///< rows (m0 m1 m2), (m3 m4 m5) of the uv transform
+    v2 transform(v2 uv) const { return {m[0] * uv.x + m[1] * uv.y + m[2], m[3] * uv.x + m[4] * uv.y + m[5]}; }
+};
+
+/// Linear RGB texture (texel centres at (i + 1/2) / width), looked up through a sampler.
 struct texture {
     int width = 0, height = 0;
     std::vector<float> rgb;  ///< linear, 3 floats per texel, row 0 at v = 0
-    v3 lookup(v2 uv) const;
+    v3 lookup(v2 uv, const texture_sampler& smp = {}) const;
 };
 
 /// glTF pbrMetallicRoughness reduced to what the renderer shades: a Lambertian
-/// diffuse of albedo base_color (x texture), plus emission (emissiveFactor x strength).
+/// diffuse of albedo base_color (x texture x COLOR_0), plus emission (emissiveFactor x strength).
 struct material {
     std::string name;
     v3 base_color{0.8f, 0.8f, 0.8f};
     int base_texture = -1;  ///< index into scene::textures
     int base_texcoord = 0;  ///< TEXCOORD_n set of the base colour texture
+    texture_sampler base_sampler;
     v3 emission{0.f, 0.f, 0.f};
     bool double_sided = false;
 };
@@ -70,6 +81,7 @@ struct scene {
     std::vector<v3> positions;
     std::vector<v3> normals;      ///< per vertex, may be empty per vertex range (then (0,0,0))
     std::vector<v2> uv0, uv1;     ///< per vertex, (0,0) where absent
+    std::vector<v3> colors;       ///< per vertex COLOR_0 (linear RGB), (1,1,1) where absent
     std::vector<triangle> triangles;
     std::vector<material> materials;
     std::vector<texture> textures;

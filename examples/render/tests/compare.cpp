@@ -98,6 +98,25 @@ int main(int argc, char** argv) {
         std::printf("%s\n", ok ? "agree" : "DISAGREE");
         return ok ? 0 : 1;
     }
+    if (argc >= 4 && std::strcmp(argv[1], "close") == 0) {  // noise-free images equal up to float rounding
+        const double rel = argc >= 5 ? std::atof(argv[4]) : 1e-5;
+        std::vector<float> a, b;
+        int wa, ha, wb, hb;
+        if (!load(argv[2], a, wa, ha) || !load(argv[3], b, wb, hb)) return 2;
+        if (wa != wb || ha != hb) {
+            std::fprintf(stderr, "compare: sizes differ\n");
+            return 1;
+        }
+        size_t bad = 0;
+        double worst = 0;
+        for (size_t i = 0; i < a.size(); ++i) {
+            const double d = std::abs(double(a[i]) - double(b[i])), tol = rel * (std::abs(a[i]) + std::abs(b[i])) + 1e-30;
+            if (!(d <= tol)) ++bad;  // also counts NaN
+            worst = std::max(worst, d / tol * rel);
+        }
+        std::printf("%zu of %zu values differ by more than %.1e relative (worst %.3g)\n", bad, a.size(), rel, worst);
+        return bad == 0 ? 0 : 1;
+    }
     if (argc >= 5 && std::strcmp(argv[1], "pixel") == 0) {  // compare pixel IMG X Y: print one pixel
         std::vector<float> a;
         int w, h;
@@ -108,6 +127,6 @@ int main(int argc, char** argv) {
         std::printf("%.9g %.9g %.9g\n", a[i], a[i + 1], a[i + 2]);
         return 0;
     }
-    std::fprintf(stderr, "usage: compare same A.exr B.exr | compare agree A.exr A_err.exr B.exr B_err.exr [frac]\n");
+    std::fprintf(stderr, "usage: compare same A.exr B.exr | compare close A.exr B.exr [rel] | compare agree A.exr A_err.exr B.exr B_err.exr [frac]\n");
     return 2;
 }

@@ -8,6 +8,7 @@ import json
 import math
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "data")
@@ -25,15 +26,24 @@ def doc(meshes_spec, camera=None, extra=None):
         blob.extend(data)
         return len(views) - 1
 
-    for name, pos, idx, mat in meshes_spec:
+    for spec in meshes_spec:
+        name, pos, idx, mat = spec[:4]
         flat = [c for p in pos for c in p]
         pv = view(struct.pack("<%df" % len(flat), *flat), 34962)
         iv = view(struct.pack("<%dI" % len(idx), *idx), 34963)
         accessors.append({"bufferView": pv, "componentType": 5126, "count": len(pos), "type": "VEC3"})
         accessors.append({"bufferView": iv, "componentType": 5125, "count": len(idx), "type": "SCALAR"})
+        attributes = {"POSITION": len(accessors) - 2}
+        indices = len(accessors) - 1
+        # optional fifth element: more float attributes, {"COLOR_0": (type, [per-vertex tuples])}
+        for attr, (typ, values) in (spec[4] if len(spec) > 4 else {}).items():
+            fl = [c for v in values for c in v]
+            av = view(struct.pack("<%df" % len(fl), *fl), 34962)
+            accessors.append({"bufferView": av, "componentType": 5126, "count": len(values), "type": typ})
+            attributes[attr] = len(accessors) - 1
         materials.append(mat)
-        meshes.append({"name": name, "primitives": [{"attributes": {"POSITION": len(accessors) - 2},
-                                                      "indices": len(accessors) - 1, "material": len(materials) - 1}]})
+        meshes.append({"name": name, "primitives": [{"attributes": attributes,
+                                                      "indices": indices, "material": len(materials) - 1}]})
         nodes.append({"name": name, "mesh": len(meshes) - 1})
     d = {"asset": {"version": "2.0", "generator": "rectsample-render tests/make_fixtures.py"},
          "scene": 0, "scenes": [{"nodes": list(range(len(nodes)))}], "nodes": nodes, "meshes": meshes,
@@ -72,6 +82,21 @@ def look_down(angle_deg):
     return [math.sin(a), 0.0, 0.0, math.cos(a)]
 
 
+def png_rgb(width, height, texels):
+    """A minimal 8-bit RGB PNG (no filtering), as a data URI."""
+    raw = b"".join(b"\x00" + bytes(c for t in texels[r * width:(r + 1) * width] for c in t) for r in range(height))
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+           chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+    return "data:image/png;base64," + base64.b64encode(png).decode()
+
+
+def srgb_to_linear(c):
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
 def write(name, d):
     with open(os.path.join(DATA, name), "w") as f:
         json.dump(d, f, indent=1)
@@ -99,6 +124,36 @@ def main():
                            "extensions": {"EXT_lights_area": {"light": 0}}})
         d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
     write("plane_ext_lights_area.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))], cam, ext))
+
+    # base colour = factor x COLOR_0 (x texture): a white plane with a constant vertex colour,
+    # against plane_emissive.gltf's factor (0.5, 0.7, 0.9)
+    colours = ("VEC4", [(0.5, 0.7, 0.9, 1.0)] * 4)
+    write("plane_vertex_colors.gltf", doc([("plane", plane[0], plane[1], diffuse([1.0, 1.0, 1.0]), {"COLOR_0": colours}),
+                                           ("light", light[0], light[1], emitter(10.0))], cam))
+
+    # texture sampling: a 2x1 sRGB texture (texel A | texel B) looked up at one uv for the whole
+    # plane (KHR_texture_transform scale 0, offset = that uv): CLAMP_TO_EDGE at u = 5 gives B;
+    # MIRRORED_REPEAT at u = 1.6 (mirrored: 0.4) with NEAREST gives A (bilinear would mix in B)
+    tex_a, tex_b = (200, 120, 40), (30, 160, 220)
+    uvs = ("VEC2", [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)])
+
+    def textured(wrap, mag, offset):
+        def add(d):
+            d["extensionsUsed"] = ["KHR_texture_transform"]
+            d["extensionsRequired"] = ["KHR_texture_transform"]
+            d["images"] = [{"uri": png_rgb(2, 1, [tex_a, tex_b])}]
+            d["samplers"] = [{"magFilter": mag, "minFilter": mag, "wrapS": wrap, "wrapT": wrap}]
+            d["textures"] = [{"source": 0, "sampler": 0}]
+            d["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {
+                "index": 0, "extensions": {"KHR_texture_transform": {"offset": offset, "scale": [0.0, 0.0]}}}
+        return add
+    plane_uv = ("plane", plane[0], plane[1], diffuse([1.0, 1.0, 1.0]), {"TEXCOORD_0": uvs})
+    lamp = ("light", light[0], light[1], emitter(10.0))
+    write("plane_texture_clamp.gltf", doc([plane_uv, lamp], cam, textured(33071, 9729, [5.0, 0.5])))
+    write("plane_texture_mirror_nearest.gltf", doc([plane_uv, lamp], cam, textured(33648, 9728, [1.6, 0.5])))
+    for label, t in (("a", tex_a), ("b", tex_b)):
+        write("plane_albedo_%s.gltf" % label, doc([("plane", plane[0], plane[1],
+                                                    diffuse([srgb_to_linear(c / 255.0) for c in t])), lamp], cam))
 
     # bad inputs -----------------------------------------------------------------------
     write("zero_area_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),

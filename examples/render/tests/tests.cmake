@@ -42,6 +42,28 @@ foreach(m sr sr-cos as as-progressive)
   rsr_compare_test(analytic.emissive.${m} "${_rsr_data}/plane_emissive.gltf" reference "${_px};--method;${m}" "${_px};${_ref}")
 endforeach()
 
+# --- glTF base colour = factor x texture x COLOR_0, the texture through its sampler (wrap modes,
+#     magFilter) and KHR_texture_transform: noise-free renders against planes of plain factors
+function(rsr_same_albedo_test name scene_a scene_b)
+  add_test(NAME render.albedo.${name}
+           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
+                   -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene_a} -DSCENE_B=${scene_b}
+                   -DDIR=${_rsr_dir} -DNAME=albedo.${name} "-DA_ARGS=${_rsr_small};${_ref}" "-DB_ARGS=${_rsr_small};${_ref}"
+                   -DMODE=close -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
+  set_tests_properties(render.albedo.${name} PROPERTIES LABELS render)
+endfunction()
+rsr_same_albedo_test(vertex_colors "${_rsr_data}/plane_vertex_colors.gltf" "${_rsr_data}/plane_emissive.gltf")
+rsr_same_albedo_test(clamp_to_edge "${_rsr_data}/plane_texture_clamp.gltf" "${_rsr_data}/plane_albedo_b.gltf")
+rsr_same_albedo_test(mirror_nearest "${_rsr_data}/plane_texture_mirror_nearest.gltf" "${_rsr_data}/plane_albedo_a.gltf")
+# ... and the comparison can fail: the mirrored, nearest lookup is not texel B
+add_test(NAME render.albedo.mirror_nearest_is_not_b
+         COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
+                 -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${_rsr_data}/plane_texture_mirror_nearest.gltf
+                 -DSCENE_B=${_rsr_data}/plane_albedo_b.gltf -DDIR=${_rsr_dir} -DNAME=albedo.not_b
+                 "-DA_ARGS=${_rsr_small};${_ref}" "-DB_ARGS=${_rsr_small};${_ref}" -DMODE=close
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
+set_tests_properties(render.albedo.mirror_nearest_is_not_b PROPERTIES LABELS render PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
+
 # --- unbiased methods agree (independent seeds; per-pixel standard errors from the renders)
 set(_bank "${_rsr_scenes}/cornell-ball-size16.gltf")
 rsr_compare_test(agree.area_counts "${_bank}" agree "${_rsr_small};--spp;16;--light-samples;4;--seed;1"
