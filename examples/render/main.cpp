@@ -63,6 +63,13 @@ double parse_double(const std::string& opt, const char* s) {
     return v;
 }
 
+std::string vec_json(const rsr::v3& v) {
+    std::ostringstream o;
+    o.precision(9);
+    o << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+    return o.str();
+}
+
 std::string json_escape(const std::string& s) {
     std::string o;
     for (const char ch : s) {
@@ -204,6 +211,10 @@ int main(int argc, char** argv) {
            << "  \"width\": " << opt.width << ",\n"
            << "  \"height\": " << opt.height << ",\n"
            << "  \"camera\": " << opt.camera << ",\n"
+           << "  \"camera_used\": {\"position\": " << vec_json(st.used_camera.position)
+           << ", \"forward\": " << vec_json(st.used_camera.forward) << ", \"up\": " << vec_json(st.used_camera.up)
+           << ", \"right\": " << vec_json(st.used_camera.right) << ", \"yfov\": " << st.used_camera.yfov
+           << ", \"aspect\": " << st.aspect << "},\n"
            << "  \"threads\": " << st.threads << ",\n"
            << "  \"triangles\": " << s.triangles.size() << ",\n"
            << "  \"rect_lights\": " << s.lights.size() << ",\n"

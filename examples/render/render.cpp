@@ -555,6 +555,8 @@ image render(const scene& s, const render_options& opt, render_stats& stats) {
     } else {
         cam = frame_bounds(s, float(opt.width) / float(opt.height));
     }
+    stats.used_camera = cam;
+    stats.aspect = cam.aspect > 0.f ? cam.aspect : float(opt.width) / float(opt.height);
     const auto t0 = clock_type::now();
     const embree_scene es(s);
     stats.setup_s = std::chrono::duration<double>(clock_type::now() - t0).count();

@@ -30,6 +30,8 @@ struct render_stats {
     std::uint64_t camera_rays = 0, shadow_rays = 0, bsdf_rays = 0, shading_points = 0, light_samples = 0,
                   lights_culled = 0;
     int threads = 0, nx = 0, ny = 0;
+    camera used_camera;  ///< the camera rendered from (the file's, or the one framing the bounds)
+    float aspect = 0.f;  ///< the aspect ratio rendered with (the camera's, else width / height)
 };
 
 struct image {

@@ -102,9 +102,14 @@ if(RECTSAMPLE_LIBLLVM)
 else()
   message(STATUS "rectsample: no libLLVM >= 16 (Debian: libllvm19), the llvm_ad_rgb tests will skip")
 endif()
+# rectsample-render against Mitsuba 3 (test_render_reference.py): the renderer of a main build,
+# build/ci by default (scripts/test.sh builds it first); without one those tests skip
+set(RECTSAMPLE_RENDER "${_rs_root}/build/ci/examples/render/rectsample-render" CACHE FILEPATH
+    "rectsample-render for the cross-check against Mitsuba 3")
+list(APPEND _rs_env "RECTSAMPLE_RENDER=${RECTSAMPLE_RENDER}")
 # (registered whenever the plugin is built: they need nothing but the venv)
 enable_testing()
-foreach(_t test_plugin test_render test_variance)
+foreach(_t test_plugin test_render test_variance test_render_reference)
   add_test(NAME mitsuba.${_t}
     COMMAND "${RECTSAMPLE_MITSUBA_PYTHON}" -m pytest -q -p no:cacheprovider
             "${CMAKE_CURRENT_SOURCE_DIR}/tests/${_t}.py"

@@ -1,0 +1,40 @@
+"""rectsample-render against an independent renderer: the same glTF scenes rendered by Mitsuba 3
+(examples/render/tools/mitsuba_reference.py reads the glTF itself and builds a Mitsuba scene of
+the renderer's documented conventions). Needs the renderer binary: RECTSAMPLE_RENDER (set by
+this directory's CMakeLists.txt when build/ci has one); skipped otherwise."""
+import json
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+TOOL = ROOT / "examples" / "render" / "tools" / "mitsuba_reference.py"
+RENDER = os.environ.get("RECTSAMPLE_RENDER", "")
+BEVY = ROOT.parent / "shared" / "scenes" / "cornell_box_bevy" / "CornellBox.glb"
+SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf"]
+if BEVY.exists():
+    SCENES.append(BEVY)
+
+
+@pytest.mark.skipif(not (RENDER and os.path.exists(RENDER)), reason="no rectsample-render (RECTSAMPLE_RENDER)")
+@pytest.mark.parametrize("scene", SCENES, ids=lambda p: p.name)
+@pytest.mark.parametrize("method", ["sr", "as"])
+def test_render_matches_mitsuba(scene, method, tmp_path):
+    ours = tmp_path / "ours.exr"
+    subprocess.run([RENDER, str(scene), "-o", str(ours), "--stderr-out", str(tmp_path / "ours_err.exr"), "--width", "64",
+                    "--height", "64", "--spp", "64", "--method", method, "--seed", "3", "--quiet", "--no-png"], check=True)
+    assert json.load(open(tmp_path / "ours.json"))["camera_used"]["yfov"] > 0
+    r = subprocess.run([sys.executable, str(TOOL), str(scene), "-o", str(tmp_path / "ref.exr"), "--camera-json",
+                        str(tmp_path / "ours.json"), "--width", "64", "--height", "64", "--spp", "1024", "--variant",
+                        "scalar_rgb", "--compare", str(ours)], check=True, capture_output=True, text=True)
+    print(r.stdout)
+    ratio = float(re.search(r"\(ratio ([0-9.]+)\)", r.stdout).group(1))
+    median, p95 = map(float, re.search(r"median \|diff\|/ref ([0-9.]+), 95th ([0-9.]+)", r.stdout).groups())
+    # measured (64x64, these sample counts): means within 0.2%, block medians 0.3%, 95th 1-2%;
+    # a convention error (camera, orientation, sidedness, units, filter) is off by far more
+    assert abs(ratio - 1.0) < 0.01, r.stdout
+    assert median < 0.01 and p95 < 0.05, r.stdout
