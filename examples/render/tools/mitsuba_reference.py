@@ -13,8 +13,9 @@ are compared block by block.
                        [--compare OURS.exr [--compare-err OURS_err.exr]] [--block 8]
 
 The camera is the scene's first perspective camera, or (for scenes without one) the one the
-renderer used, read from its JSON sidecar (`camera_used`). Base colour textures, varying
-vertex colours, KHR_texture_transform and EXT_lights_area are not translated (the script refuses
+renderer used, read from its JSON sidecar (`camera_used`). Base colour textures are
+translated when their factor is 1 and they have no transform; varying vertex colours,
+KHR_texture_transform and EXT_lights_area are not translated (the script refuses
 scenes that use them rather than render something else). Run it with the Python that has
 Mitsuba 3 (integrations/mitsuba3/setup.sh installs one into build/mitsuba-venv).
 """
@@ -103,19 +104,49 @@ def walk(doc):
         stack.extend((c, world) for c in node.get("children", []))
 
 
-def write_ply(path, pos, nrm, tris):
+def write_ply(path, pos, nrm, tris, uv=None):
     with open(path, "wb") as f:
         has_n = nrm is not None
         f.write(b"ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(pos))
         f.write(b"property float x\nproperty float y\nproperty float z\n")
         if has_n:
             f.write(b"property float nx\nproperty float ny\nproperty float nz\n")
+        if uv is not None:
+            f.write(b"property float u\nproperty float v\n")
         f.write(b"element face %d\nproperty list uchar int vertex_indices\nend_header\n" % len(tris))
-        v = np.hstack([pos, nrm]) if has_n else pos
+        v = np.hstack([pos] + ([nrm] if has_n else []) + ([uv] if uv is not None else []))
         f.write(v.astype("<f4").tobytes())
         faces = np.hstack([np.full((len(tris), 1), 3, dtype=np.uint8).view(np.uint8),
                            np.ascontiguousarray(tris, dtype="<i4").view(np.uint8).reshape(len(tris), 12)])
         f.write(faces.tobytes())
+
+
+def texture(doc, buffers, tmp, info, prim, factor, count):
+    """A base colour texture as a Mitsuba bitmap (sRGB, the glTF sampler's wrap and filter) and the
+    primitive's texture coordinates. glTF's uv origin is the image's top-left, like Mitsuba's
+    bitmap lookup of PLY texture coordinates (no flip)."""
+    if "extensions" in info or any(abs(c - 1.0) > 0 for c in factor):
+        raise SystemExit("mitsuba_reference: only plain base colour textures (factor 1, no transform) are translated")
+    tex = doc["textures"][info["index"]]
+    img = doc["images"][tex["source"]]
+    if "bufferView" in img:
+        v = doc["bufferViews"][img["bufferView"]]
+        data = buffers[v["buffer"]][v.get("byteOffset", 0):v.get("byteOffset", 0) + v["byteLength"]]
+    elif img["uri"].startswith("data:"):
+        data = base64.b64decode(img["uri"].split(",", 1)[1])
+    else:
+        raise SystemExit("mitsuba_reference: external image files are not translated")
+    ext = ".png" if img.get("mimeType", "image/png") == "image/png" or data[:4] == b"\x89PNG" else ".jpg"
+    path = os.path.join(tmp, "t%d%s" % (count, ext))
+    open(path, "wb").write(data)
+    smp = doc.get("samplers", [{}])[tex["sampler"]] if "sampler" in tex else {}
+    wraps = {33071: "clamp", 33648: "mirror", 10497: "repeat"}
+    if wraps.get(smp.get("wrapS", 10497)) != wraps.get(smp.get("wrapT", 10497)):
+        raise SystemExit("mitsuba_reference: different wrap modes per axis are not translated")
+    bitmap = {"type": "bitmap", "filename": path, "raw": False, "wrap_mode": wraps.get(smp.get("wrapS", 10497), "repeat"),
+              "filter_type": "nearest" if smp.get("magFilter") == 9728 else "bilinear"}
+    uv = accessor(doc, buffers, prim["attributes"]["TEXCOORD_%d" % info.get("texCoord", 0)])
+    return bitmap, uv
 
 
 def scene_dict(doc, buffers, tmp, cam, width, height, spp):
@@ -160,16 +191,17 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
             sizes.append(np.ptp(pos, axis=0).max())
             m = mats[prim["material"]] if "material" in prim else {}
             pbr = m.get("pbrMetallicRoughness", {})
-            if "baseColorTexture" in pbr:
-                raise SystemExit("mitsuba_reference: base colour textures are not translated")
             base = [min(max(c, 0.0), 1.0) * k for c, k in zip(pbr.get("baseColorFactor", [1, 1, 1, 1])[:3], colour)]
+            reflectance = {"type": "rgb", "value": base}
+            uv = None
+            if "baseColorTexture" in pbr:
+                reflectance, uv = texture(doc, buffers, tmp, pbr["baseColorTexture"], prim, base, count)
             strength = m.get("extensions", {}).get("KHR_materials_emissive_strength", {}).get("emissiveStrength", 1.0)
             emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
             ply = os.path.join(tmp, "m%d.ply" % count)
-            write_ply(ply, pos, nrm, tris)
+            write_ply(ply, pos, nrm, tris, uv)
             shape = {"type": "ply", "filename": ply, "face_normals": nrm is None,
-                     "bsdf": {"type": "twosided", "bsdf": {"type": "diffuse",
-                                                          "reflectance": {"type": "rgb", "value": base}}}}
+                     "bsdf": {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": reflectance}}}
             if max(emission) > 0:
                 shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": emission}}
                 if m.get("doubleSided"):  # Mitsuba's area emitter is one-sided: a flipped copy behind
