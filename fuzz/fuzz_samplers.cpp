@@ -1,6 +1,7 @@
 // libFuzzer target: arbitrary bytes -> a light, a shading point, u and a direction, through
 // every public entry point of the samplers. Aborts on NaN/Inf output, a negative pdf, a valid
-// sample with pdf 0 or a point off the light. Build: cmake --workflow --preset fuzz.
+// sample with pdf 0 or a direction that is not a unit vector, or a point off the light. Build:
+// cmake --workflow --preset fuzz.
 #include "methods.hpp"
 
 #include <rectsample/analytic.hpp>
@@ -49,7 +50,13 @@ void run(const std::uint8_t* data, std::size_t size) {
             check(std::isfinite(ls.pdf) && ls.pdf >= 0);
             check(std::isfinite(ls.point.x) && std::isfinite(ls.point.y) && std::isfinite(ls.point.z));
             check(std::isfinite(ls.wi.x) && std::isfinite(ls.wi.y) && std::isfinite(ls.wi.z));
-            if (ls.valid) check(ls.pdf > 0);
+            if (ls.valid) {
+                check(ls.pdf > 0);
+                // a unit direction (the harness checks it is the point's); not asked of sr-nofix, the
+                // textbook map kept to show how it fails (its squares underflow for lights ~1e-20 in size)
+                const double wl = double(ls.wi.x) * ls.wi.x + double(ls.wi.y) * ls.wi.y + double(ls.wi.z) * ls.wi.z;
+                if (name != "sr-nofix") check(std::abs(wl - 1) <= 1e-3);
+            }
             const T q = s.pdf(w);
             check(std::isfinite(q) && q >= 0);
             check(std::isfinite(s.pdf(ls.wi)));

@@ -105,3 +105,26 @@ TEST_CASE("points on, behind or inside the plane of a one-sided light: no sample
         REQUIRE(solid_angle(r, vec3<double>{0.2, 0.3, z}) == 0);
     }
 }
+
+TEST_CASE("edges far from unit length get an orthonormal frame (fuzzer find)", "[bad-input]") {
+    // libFuzzer (fuzz/fuzz_samplers.cpp, 2026-12-16): an edge of length 3e-161 whose other
+    // components are denormal; |edge|^2 itself is denormal, and normalising through it left
+    // |ux| = 0.99923, so every sampler returned directions 0.1% too short.
+    const auto r = make_rect<double>({-5.80251978e-50, -5.80204262e-50, -5.80251978e-50},
+                                     {9.87103844e-310, 1.03753786e-321, -3.36105434e-161}, {-3.80273936e-45, 0, 0});
+    REQUIRE(r.ok());
+    REQUIRE(length(r.value.ux) == Approx(1.0).epsilon(1e-15));
+    REQUIRE(length(r.value.uy) == Approx(1.0).epsilon(1e-15));
+    REQUIRE(length(r.value.n) == Approx(1.0).epsilon(1e-15));
+    REQUIRE(r.value.lx == Approx(3.36105434e-161).epsilon(1e-12));
+    REQUIRE(r.value.ly == Approx(3.80273936e-45).epsilon(1e-12));
+    const area_sampler<double> s(r.value, {0, 0, 0});
+    const light_sample<double> ls = s.sample({0.25, 0.75});
+    REQUIRE(ls.valid);
+    REQUIRE(length(ls.wi) == Approx(1.0).epsilon(1e-14));
+    // and the same at 1e+150 (squares overflow)
+    const auto big = make_rect<double>({0, 0, 0}, {3e150, 1e140, 0}, {0, 0, 2e150});
+    REQUIRE(big.ok());
+    REQUIRE(length(big.value.ux) == Approx(1.0).epsilon(1e-15));
+    REQUIRE(big.value.lx == Approx(3e150).epsilon(1e-12));
+}

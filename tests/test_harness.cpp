@@ -12,7 +12,7 @@ using namespace rectsample::testing;
 
 namespace {
 // Broken on purpose, each in one way.
-enum class flaw { pdf_scaled, warped_map, nan_pdf, off_light, lost_edge };
+enum class flaw { pdf_scaled, warped_map, nan_pdf, off_light, lost_edge, bent_direction };
 
 template <class T, flaw F>
 struct broken_sampler {
@@ -26,6 +26,7 @@ struct broken_sampler {
         if constexpr (F == flaw::nan_pdf)
             if (u.x < T(0.01)) s.pdf = std::numeric_limits<T>::quiet_NaN();
         if constexpr (F == flaw::off_light) s.point = s.point + s.wi * T(0.01);
+        if constexpr (F == flaw::bent_direction) s.wi = normalize(s.wi + vec3<T>{T(0), T(1e-3), T(0)});
         if constexpr (F == flaw::lost_edge)
             if (u.x > T(0.9)) s.valid = false;
         return s;
@@ -84,6 +85,12 @@ TEST_CASE("NaN pdfs and points off the light are hard failures", "[harness]") {
     REQUIRE(a.hard_failures() > 0);
     const auto b = run_stress<float>(broken_adapter<flaw::off_light>{}, category::typical, small());
     REQUIRE(b.off_rect == b.valid_samples);
+    // a direction 1e-3 off the point (the point itself on the light): also hard
+    const auto c = run_stress<float>(broken_adapter<flaw::bent_direction>{}, category::typical, small());
+    INFO(format_table(&c, 1));
+    REQUIRE(c.off_rect == 0);
+    REQUIRE(c.geometry_off >= c.valid_samples * 99 / 100);  // (all but wi nearly along the bend)
+    REQUIRE(c.hard_failures() == c.geometry_off);
 }
 
 TEST_CASE("missing part of the light is caught as bias and by chi-square", "[harness]") {

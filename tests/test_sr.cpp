@@ -546,3 +546,54 @@ TEST_CASE("sr: pdf by direction of a direction grazing a far light is 0, never n
     REQUIRE(std::isfinite(qs));
     REQUIRE(qs >= 0);
 }
+
+TEST_CASE("sr-nofix: a valid sample always has a unit direction and a finite distance (fuzzer find)", "[sr]") {
+    // libFuzzer (fuzz/fuzz_samplers.cpp, 2026-12-16): a 6e32 light; the textbook map's products
+    // overflow and it returned valid = true with wi = 0 and distance = inf. Such a sample is now
+    // invalid (detail::finish tests |wi| and the distance too), in every sampler.
+    const auto r = make_rect<float>({3.43617659e+10f, 1.47573944e+20f, 8192.01562f},
+                                    {4.3751669e-11f, -6.23577594e+32f, 1.0647663e+18f}, {-2.21452618e+32f, 0, 0});
+    REQUIRE(r.ok());
+    const vec3<float> p{0, 0, 0};
+    for (const sr_params& prm : {sr_params::defaults<float>(), sr_params::nofix()}) {
+        const sr_sampler<float> s(r.value, p, prm);
+        for (float u : {0.0f, 0.3f, 0.7f}) {
+            const light_sample<float> ls = s.sample({u, 0.0f});
+            if (!ls.valid) continue;
+            REQUIRE(std::isfinite(ls.distance));
+            REQUIRE(std::abs(length(ls.wi) - 1.0f) < 1e-5f);
+        }
+    }
+}
+
+TEST_CASE("sr: the direction and distance are those of the returned point at the limits of float (fuzzer finds)", "[sr]") {
+    // libFuzzer, 2026-12-16. (1) A point 1.7e-8 above the corner of a 2 x 3e-6 light, u.x a
+    // denormal: the map's 1 / distance lost its precision (|wi| = 1.0009); it is now taken from
+    // the point whenever the two disagree. (2) A light 1e8 times longer than wide seen from 1e-24
+    // of its length above its plane: the setup's squares underflow (pdf 1e14 too small, |wi| =
+    // 1.006): no sample now.
+    const auto a = make_rect<float>({9.18340949e-41f, 9.18354962e-41f, 8.54792063e-44f}, {2.33386259e-41f, 1.40129846e-43f, 2.03118896f},
+                                    {-3.07022128e-06f, -1.6794985e-08f, -7.03281245e-29f});
+    REQUIRE(a.ok());
+    const vec3<float> pa{-5.7020719e-29f, -1.68295458e-08f, 2.35670376e-41f};
+    const sr_sampler<float> sa(a.value, pa);
+    int valid = 0;
+    for (float ux : {9.1e-44f, 0.0f, 1e-30f, 0.5f})
+        for (float uy : {0.0f, 0.5f, 0.99f, one_minus_epsilon<float>()}) {
+            const light_sample<float> ls = sa.sample({ux, uy});
+            if (!ls.valid) continue;
+            ++valid;
+            const vec3<double> d = vec_cast<double>(ls.point) - vec_cast<double>(pa);
+            REQUIRE(std::abs(length(ls.wi) - 1.0f) < 1e-5f);
+            // (the world point itself is rounded to ~1e-7 of the light's 2.03 extent: the harness's tolerance)
+            REQUIRE(std::abs(double(ls.distance) - length(d)) <= 32 * 1.2e-7 * 2.04 + 1e-5 * length(d));
+        }
+    REQUIRE(valid == 16);
+    const auto b = make_rect<float>({-1.57218451e+29f, 2099243.75f, -6.97101664e-18f}, {3.99397811e-28f, 9.18354962e-41f, -3.76866981e+22f},
+                                    {2.87202059e+30f, 8.32142108e-17f, 0.6806705f});
+    REQUIRE(b.ok());
+    const sr_sampler<float> sb(b.value, {3.43318124e-43f, -0.00778222084f, 393705312.f});
+    REQUIRE(!sb.valid());
+    REQUIRE(!sb.sample({0.5f, 0.5f}).valid);
+    REQUIRE(sb.sample({0.5f, 0.5f}).pdf == 0.0f);
+}

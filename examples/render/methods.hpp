@@ -2,7 +2,7 @@
 //
 // A method is a small struct naming the library's sampler and two policies:
 //   make : how to build the sampler for one light and one shading point,
-//   draw : how to draw the nx x ny samples and their estimator weights
+//   draw : how to draw the nx x ny samples and their estimator weights into `draws`
 //          (the estimate is sum over samples of f(sample) * weight).
 // The shading loop (render.cpp) is a template over the method, so adding a method
 // is one line here (its struct) plus one line in `dispatch`. An unknown name is a clear
@@ -61,47 +61,83 @@ struct make_aa_memo {  // the memo's literal disks
     }
 };
 
-// --- draw policies: call f(sample, weight) for each of the nx * ny samples; next() gives jitter in [0,1)^2
+// --- draw policies: fill `draws` with the nx * ny samples and their estimator weights (the
+//     estimate is sum over samples of f(sample) * weight); next() gives jitter in [0,1)^2
+
+/// The samples drawn at one shading point: ls[k] with weight w[k] (0: no contribution), k < n.
+/// Kept per thread and reused (no allocation per shading point).
+struct draws {
+    std::vector<sample_t> ls;
+    std::vector<T> w;
+    std::vector<vec2_t> u;  ///< scratch for batch samplers: the jittered strata
+    std::size_t n = 0;
+    void reserve(std::size_t m) {
+        if (ls.size() < m) {
+            ls.resize(m);
+            w.resize(m);
+            u.resize(m);
+        }
+    }
+    void push(const sample_t& s, T weight) {
+        reserve(n + 1);
+        ls[n] = s;
+        w[n++] = weight;
+    }
+};
+
 /// sample(u) on jittered strata of the unit square: weight 1 / (N pdf). Samplers with a batch
-/// entry point (sr, sr-nofix, sr-cos: SIMD across the samples of one shading point) are driven
-/// through it by stratify.hpp.
+/// entry point (sr, sr-nofix, sr-cos: SIMD across the samples of one shading point) get all the
+/// strata in one call and write straight into `draws` (the same u, drawn in the same order, as
+/// stratify.hpp's sample_stratified, which drives the others).
 struct draw_stratified {
-    template <class S, class Next, class F>
-    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
-        rectsample::sample_stratified(s, nx, ny, next, [&](const sample_t& ls, T w) {
-            if (ls.valid) f(ls, w / ls.pdf);
-        });
+    template <class S, class Next>
+    static void draw(const S& s, int nx, int ny, Next&& next, draws& d) {
+        if constexpr (rectsample::detail::has_batch_sample<S>::value) {
+            const auto m = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+            d.reserve(m);
+            std::size_t k = 0;
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) d.u[k++] = rectsample::stratum(i, j, nx, ny, next());
+            s.sample(d.u.data(), d.ls.data(), m);
+            const T inv_n = T(1) / T(static_cast<float>(m));
+            for (k = 0; k < m; ++k) d.w[k] = d.ls[k].valid ? inv_n / d.ls[k].pdf : T(0);
+            d.n = m;
+        } else {
+            rectsample::sample_stratified(s, nx, ny, next, [&](const sample_t& ls, T w) {
+                if (ls.valid) d.push(ls, w / ls.pdf);
+            });
+        }
     }
 };
 /// sample(i, j, xi) -> light_sample (the method stratifies itself): weight 1 / (N pdf).
 struct draw_indexed {
-    template <class S, class Next, class F>
-    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
+    template <class S, class Next>
+    static void draw(const S& s, int nx, int ny, Next&& next, draws& d) {
         const T inv_n = T(1) / T(nx * ny);
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i) {
                 const sample_t ls = s.sample(i, j, next());
-                if (ls.valid) f(ls, inv_n / ls.pdf);
+                if (ls.valid) d.push(ls, inv_n / ls.pdf);
             }
     }
 };
 /// sample_all(next, f(ls, 1/N)): the method marches its own cells (as.hpp): weight 1 / (N pdf).
 struct draw_all {
-    template <class S, class Next, class F>
-    static void draw(const S& s, int, int, Next&& next, F&& f) {
+    template <class S, class Next>
+    static void draw(const S& s, int, int, Next&& next, draws& d) {
         s.sample_all(next, [&](const sample_t& ls, T w) {
-            if (ls.valid) f(ls, w / ls.pdf);
+            if (ls.valid) d.push(ls, w / ls.pdf);
         });
     }
 };
 /// sample(i, j, xi) -> {light_sample ls; T weight}: the method gives its own estimator weight.
 struct draw_weighted {
-    template <class S, class Next, class F>
-    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) {
+    template <class S, class Next>
+    static void draw(const S& s, int nx, int ny, Next&& next, draws& d) {
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i) {
                 const auto r = s.sample(i, j, next());
-                if (r.ls.valid) f(r.ls, r.weight);
+                if (r.ls.valid) d.push(r.ls, r.weight);
             }
     }
 };
@@ -113,8 +149,8 @@ struct method {
     static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int nx, int ny) {
         return Make<S>::make(l, p, n, nx, ny);
     }
-    template <class Next, class F>
-    static void draw(const S& s, int nx, int ny, Next&& next, F&& f) { Draw::draw(s, nx, ny, next, f); }
+    template <class Next>
+    static void draw(const S& s, int nx, int ny, Next&& next, draws& d) { Draw::draw(s, nx, ny, next, d); }
 };
 
 // --- the methods: one line each ----------------------------------------------------------

@@ -300,11 +300,7 @@ struct integrator : integrator_base {
     struct scratch {
         std::vector<sampler> samplers;
         std::vector<int> sampler_of_light;
-        struct drawn_sample {
-            methods::sample_t ls;
-            float weight;
-        };
-        std::vector<drawn_sample> drawn;
+        methods::draws drawn;
         shadow_packet packet;
     };
 
@@ -327,10 +323,8 @@ struct integrator : integrator_base {
             // 1. light sampling proper: the method's setup and its N samples (timed alone)
             t0 = ticks();
             const sampler smp = M::make(L.shape, h.p, h.ns, nx, ny);
-            sc.drawn.clear();
-            if (smp.valid())
-                M::draw(smp, nx, ny, [&]() { return rng.uniform2(); },
-                        [&](const methods::sample_t& ls, float weight) { sc.drawn.push_back({ls, weight}); });
+            sc.drawn.n = 0;
+            if (smp.valid()) M::draw(smp, nx, ny, [&]() { return rng.uniform2(); }, sc.drawn);
             const std::uint64_t t1 = ticks();
             st.sampling_ticks += t1 - t0;
             if (!smp.valid()) {
@@ -341,14 +335,15 @@ struct integrator : integrator_base {
                 sc.sampler_of_light[k] = static_cast<int>(sc.samplers.size());
                 sc.samplers.push_back(smp);
             }
-            st.light_samples += sc.drawn.size();
             // 2. shading: BSDF x cosine x weight, and shadow rays only for non-zero contributions
             const v3 fl = mul(f, L.radiance);
-            for (const auto& dw : sc.drawn) {
-                const methods::sample_t& ls = dw.ls;
+            for (std::size_t q = 0; q < sc.drawn.n; ++q) {
+                const methods::sample_t& ls = sc.drawn.ls[q];
+                if (!ls.valid) continue;
+                ++st.light_samples;
                 const float cs = rectsample::dot(h.ns, ls.wi), cg = rectsample::dot(h.ng, ls.wi);
                 if (!(cs > 0.f) || !(cg > 0.f)) continue;
-                float w = dw.weight * cs;
+                float w = sc.drawn.w[q] * cs;
                 if (opt.mis) {
                     const float pb = cs / pi, pl = n_light * ls.pdf;
                     w *= pl / (pl + pb);

@@ -61,6 +61,7 @@ struct my_sampler {  // what the checks call: sample(u) -> light_sample, pdf(wi)
         rs::light_sample<double> r{};
         r.point = {s.point.x, s.point.y, s.point.z};
         r.wi = {s.wi.x, s.wi.y, s.wi.z};
+        r.distance = rs::length(r.point - rs::vec3<double>{p.x, p.y, p.z});  // (theirs has none: the checks want it)
         r.pdf = s.pdf;
         r.valid = s.ok;
         return r;

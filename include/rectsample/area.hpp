@@ -22,6 +22,10 @@ struct rect_view {
     RECTSAMPLE_INLINE rect_view(const rect<T>& light, const vec3<T>& point)
         : s(light.s), ux(light.ux), uy(light.uy), p(point), f(make_local_frame(light, point)), lx(light.lx),
           ly(light.ly) {}
+    /// From its fields, already computed (e.g. broadcast from a scalar view into packets).
+    RECTSAMPLE_INLINE rect_view(const vec3<T>& s_, const vec3<T>& ux_, const vec3<T>& uy_, const vec3<T>& p_,
+                                const local_frame<T>& f_, const T& lx_, const T& ly_)
+        : s(s_), ux(ux_), uy(uy_), p(p_), f(f_), lx(lx_), ly(ly_) {}
 
     /// A point on the light, given both by its corner-relative (a, b) and foot-relative (x, y)
     /// coordinates -> world point, unit direction, distance. Computing the direction from

@@ -25,11 +25,14 @@ struct light_inverse {
 };
 
 namespace detail {
-/// Zero every field of the invalid lanes so that no NaN or Inf escapes.
+/// Zero every field of the invalid lanes so that no NaN or Inf escapes; a sample whose direction
+/// is not a unit vector (a map that broke down) or whose distance is not finite is invalid too.
 template <class T>
 RECTSAMPLE_INLINE light_sample<T> sanitize(light_sample<T> s) {
     const vec3<T> zero{lit<T>(0), lit<T>(0), lit<T>(0)};
-    s.valid = s.valid && isfinite(s.pdf) && s.pdf > lit<T>(0) && all_finite(s.point) && all_finite(s.wi);
+    const T w2 = dot(s.wi, s.wi);
+    s.valid = s.valid && isfinite(s.pdf) && s.pdf > lit<T>(0) && all_finite(s.point) && all_finite(s.wi) &&
+              isfinite(s.distance) && w2 > lit<T>(0.5) && w2 < lit<T>(1.5);
     s.point = select(s.valid, s.point, zero);
     s.wi = select(s.valid, s.wi, zero);
     s.distance = select<T>(s.valid, s.distance, lit<T>(0));

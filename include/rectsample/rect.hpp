@@ -66,6 +66,18 @@ struct rect_result {
 
 namespace detail {
 template <class T> bool finite3(const vec3<T>& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+/// |v| and v / |v| without squaring v itself: its squares underflow (or overflow) for vectors far
+/// from unit length, so it is divided by its largest component first. False for a zero vector.
+template <class W> bool length_and_unit(const vec3<W>& v, W& len, vec3<W>& unit) {
+    using std::abs;
+    const W m = std::max(abs(v.x), std::max(abs(v.y), abs(v.z)));
+    if (!(m > W(0)) || !std::isfinite(m)) return false;
+    const vec3<W> s = v / m;
+    const W l = length(s);
+    unit = s / l;
+    len = m * l;
+    return true;
+}
 }  // namespace detail
 
 /// From a corner and two edge vectors. `tolerance` bounds |cos| of the angle between the edges.
@@ -80,14 +92,14 @@ rect_result<T> make_rect(const vec3<T>& corner, const vec3<T>& edge_x, const vec
         return r;
     }
     const vec3<W> ex = vec_cast<W>(edge_x), ey = vec_cast<W>(edge_y);
-    const W lx = length(ex), ly = length(ey);
+    W lx = 0, ly = 0;
+    vec3<W> ux{}, uy0{};
+    const bool nonzero = detail::length_and_unit(ex, lx, ux) && detail::length_and_unit(ey, ly, uy0);
     const W tiny = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
-    if (!(lx > tiny) || !(ly > tiny) || !std::isfinite(lx * ly) || !(static_cast<T>(lx * ly) > T(0))) {
+    if (!nonzero || !(lx > tiny) || !(ly > tiny) || !std::isfinite(lx * ly) || !(static_cast<T>(lx * ly) > T(0))) {
         r.status = rect_status::degenerate;
         return r;
     }
-    const vec3<W> ux = ex / lx;
-    const vec3<W> uy0 = ey / ly;
     if (!(std::abs(dot(ux, uy0)) <= W(tolerance))) {
         r.status = rect_status::not_rectangular;
         return r;
@@ -136,20 +148,23 @@ rect_result<T> make_rect_from_corners(const vec3<T>& p0, const vec3<T>& p1, cons
     }
     const vec3<W> q0 = vec_cast<W>(p0), q1 = vec_cast<W>(p1), q2 = vec_cast<W>(p2), q3 = vec_cast<W>(p3);
     const vec3<W> ex = q1 - q0, ey = q3 - q0;
-    const W lx = length(ex), ly = length(ey);
-    if (!(lx > W(0)) || !(ly > W(0))) {
+    W lx = 0, ly = 0;
+    vec3<W> ex1{}, ey1{};
+    if (!detail::length_and_unit(ex, lx, ex1) || !detail::length_and_unit(ey, ly, ey1)) {
         r.status = rect_status::degenerate;
         return r;
     }
     const W size = lx > ly ? lx : ly;
     // the fourth corner must close the parallelogram, in the plane
     const vec3<W> miss = q2 - (q0 + ex + ey);
-    const vec3<W> n = normalize(cross(ex, ey));
+    const vec3<W> n = normalize(cross(ex1, ey1));
     if (!(std::abs(dot(miss, n)) <= W(tolerance) * size)) {
         r.status = rect_status::not_planar;
         return r;
     }
-    if (!(length(miss) <= W(tolerance) * size)) {
+    W lm = 0;
+    vec3<W> um{};
+    if (detail::length_and_unit(miss, lm, um) && !(lm <= W(tolerance) * size)) {
         r.status = rect_status::not_rectangular;
         return r;
     }

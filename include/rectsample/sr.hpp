@@ -109,6 +109,7 @@ template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
         return inverse_power_of_two_f8(m);
     }
 #endif
+
     else if constexpr (is_twin<T>::value) {
         return T{inverse_power_of_two(m.a), inverse_power_of_two(m.b)};
     }
@@ -134,13 +135,16 @@ template <class T> RECTSAMPLE_SR_INLINE scale_factor<T> rescale_factor(const T& 
     return f;
 }
 
-/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field) get
-/// valid = false and zeros. x * 0 == 0 exactly when x is finite, so one comparison tests all.
+/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field, or a
+/// direction that is not a unit vector) get valid = false and zeros. x * 0 == 0 exactly when x
+/// is finite, so one comparison tests all.
 template <class T>
 RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s) {
     const T z = lit<T>(0);
-    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z;
-    s.valid = s.valid && any == z && s.pdf > z;
+    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z +
+                  s.distance * z;
+    const T w2 = dot(s.wi, s.wi);  // 1 up to rounding; far from it only if the map broke down
+    s.valid = s.valid && any == z && s.pdf > z && w2 > lit<T>(0.5) && w2 < lit<T>(1.5);
     const vec3<T> zero{z, z, z};
     s.point = select(s.valid, s.point, zero);
     s.wi = select(s.valid, s.wi, zero);
@@ -292,6 +296,13 @@ private:
         const M omega_ok = mask_and<M>(omega_ > zero, isfinite(omega_));
         inv_omega_ = one / select<T>(omega_ok, omega_, one);
         valid_ = mask_and<M>(valid_, mask_or<M>(mask_or<M>(taylor_, ident_), omega_ok));
+        // every squared distance of the setup and the map contains h^2: with h below sqrt of the
+        // smallest normal number (x 8) in units of the largest length, they leave the normal range
+        // of T and nothing computed from them holds (libFuzzer: a light 1e8 times longer than
+        // wide seen from 1e-24 of its length above its plane gave pdfs 1e14 too small). Only
+        // such a point (within ~1e-18 of the light's size of its plane, in float) gets no sample.
+        const T h_min = lit<T>(8 * std::sqrt(static_cast<long double>(std::numeric_limits<scalar_t<T>>::min())));
+        valid_ = mask_and<M>(valid_, h >= h_min);
         if (map) map_setup(vos_raw);
     }
 
@@ -334,11 +345,8 @@ public:
     /// The same setup in every lane of a packet type T, from a scalar sampler (batch sampling).
     template <class U>
     sr_sampler(const sr_sampler<U>& o, detail::broadcast_tag)
-        : v_(bcast_rect(o.v_), broadcast<T>(o.v_.p)), fixes_(o.fixes_) {
+        : v_(bcast_view(o.v_)), fixes_(o.fixes_) {
         using detail::bcast;
-        v_.f.x0 = bcast<T>(o.v_.f.x0), v_.f.x1 = bcast<T>(o.v_.f.x1), v_.f.y0 = bcast<T>(o.v_.f.y0);
-        v_.f.y1 = bcast<T>(o.v_.f.y1), v_.f.h = bcast<T>(o.v_.f.h), v_.f.nf = broadcast<T>(o.v_.f.nf);
-        v_.f.valid = mask_t<T>(bool(o.v_.f.valid));
         valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
         taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
         x0_ = bcast<T>(o.x0_), x1_ = bcast<T>(o.x1_), y0_ = bcast<T>(o.y0_), y1_ = bcast<T>(o.y1_);
@@ -376,6 +384,13 @@ public:
     /// rounded, e.g. by a warp in front of this map, sr_cosine.hpp): near u = 1 the map is steep.
     RECTSAMPLE_SR_INLINE light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
         if (!fixes_) return textbook_sample(u);
+        return fixed_sample(u, cu);
+    }
+
+private:
+    /// The map with the memo's fixes (sample_with_complement when fixes_ is set): no call that
+    /// takes this sampler's address, so that a packet copy (sample_packets) can live in registers.
+    RECTSAMPLE_SR_INLINE light_sample<T> fixed_sample(const vec2<T>& u, const vec2<T>& cu) const {
         const T one = lit<T>(1), zero = lit<T>(0);
         const T top = lit<T>(one_minus_epsilon<T>());
         const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
@@ -423,12 +438,26 @@ public:
             dist = select<T>(taylor_, d2 * id, dist);
             r.pdf = select<T>(taylor_, dist * dist * dist / (h_ * lx_ * ly_), r.pdf);
         }
+        // 1 / distance from the map's own quantities is that of (x, y, h) up to rounding, but not
+        // where the point was clamped onto the light (the map overshoots an edge by its rounding
+        // where it is steep: u at the border of [0,1) seen from a grazing point, ~1e-5 in float)
+        // or where the map ran out of precision (denormal u): then from the point itself
+        const T d2 = x * x + y * y + h2_, e = d2 * inv_d * inv_d - one;  // |wi|^2 - 1
+        const T tol_e = lit<T>(32 * std::numeric_limits<scalar_t<T>>::epsilon());
+        const mask_t<T> off = mask_and<mask_t<T>>(!taylor_, !(abs(e) <= tol_e));
+        if (any_of<T>(off)) {  // (rare: a predictable branch)
+            const T dd = detail::root(d2);
+            inv_d = select<T>(off, one / dd, inv_d);
+            dist = select<T>(off, dd, dist);
+        }
         r.distance = dist * ik_;
         r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
         r.uv = {vmin(a * ilx_, one), vmin(b * ily_, one)};
         r.valid = valid_;
         return detail::finish(r);
     }
+
+public:
 
     /// Many samples for this one shading point (stratified use): the setup is shared. For float,
     /// eight (AVX2 builds) or four (SSE) samples at a time in SIMD lanes, by the same code
@@ -549,7 +578,7 @@ private:
             uu = {clamp(uu.x, z, top), clamp(uu.y, z, top)};
             if (cu) detail::load_pairs(&cu[i].x, cc.x, cc.y);
             else cc = {f1 - uu.x, f1 - uu.y};
-            const light_sample<P> r = w.sample_with_complement(uu, cc);
+            const light_sample<P> r = w.fixed_sample(uu, cc);  // (fixes_ is set: sample_batch checks)
             const P f[10] = {r.point.x, r.point.y, r.point.z, r.wi.x, r.wi.y, r.wi.z, r.distance, r.pdf, r.uv.x, r.uv.y};
             detail::store_records(reinterpret_cast<float*>(out + i), f, r.valid);
         }
@@ -593,11 +622,13 @@ private:
         const detail::rect_view<T> v(light, p);
         return detail::rect_view<T>(v);
     }
-    template <class U> static rect<T> bcast_rect(const detail::rect_view<U>& v) {
-        rect<T> r;
-        r.s = broadcast<T>(v.s), r.ux = broadcast<T>(v.ux), r.uy = broadcast<T>(v.uy);
-        r.n = broadcast<T>(v.f.nf), r.lx = T(v.lx), r.ly = T(v.ly);
-        return r;
+    template <class U> static detail::rect_view<T> bcast_view(const detail::rect_view<U>& v) {
+        using detail::bcast;
+        local_frame<T> f;
+        f.x0 = bcast<T>(v.f.x0), f.x1 = bcast<T>(v.f.x1), f.y0 = bcast<T>(v.f.y0), f.y1 = bcast<T>(v.f.y1);
+        f.h = bcast<T>(v.f.h), f.nf = broadcast<T>(v.f.nf), f.valid = mask_t<T>(bool(v.f.valid));
+        return detail::rect_view<T>(broadcast<T>(v.s), broadcast<T>(v.ux), broadcast<T>(v.uy), broadcast<T>(v.p), f,
+                                    bcast<T>(v.lx), bcast<T>(v.ly));
     }
     /// The hit is on the light up to the rounding of the hit itself, so that directions sampled on
     /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit

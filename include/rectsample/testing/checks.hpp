@@ -42,6 +42,7 @@ struct stress_report {
     long long configs = 0, configs_visible = 0, samples = 0, valid_samples = 0;
     // hard failures
     long long nan_pdf = 0, inf_pdf = 0, negative_pdf = 0, nan_point = 0, off_rect = 0;
+    long long geometry_off = 0;  ///< wi not the unit direction from p to point, or distance not |point - p|
     // soft failures (fractions reported)
     long long invalid_visible = 0;   ///< no sample although the light is visible (pdf 0)
     long long pdf_off_1e2 = 0;       ///< |pdf / density - 1| > 1e-2
@@ -59,7 +60,7 @@ struct stress_report {
     double max_integral_error = 0;
     long long support_gaps = 0;       ///< pdf 0 where the integrand is not (would bias)
 
-    long long hard_failures() const { return nan_pdf + inf_pdf + negative_pdf + nan_point + off_rect; }
+    long long hard_failures() const { return nan_pdf + inf_pdf + negative_pdf + nan_point + off_rect + geometry_off; }
 };
 
 namespace detail {
@@ -282,6 +283,17 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             if (full && (!(a >= -off_tol) || !(a <= L.lx + off_tol) || !(b >= -off_tol) || !(b <= L.ly + off_tol) ||
                          !(std::abs(z) <= off_tol)))
                 ++rep.off_rect;
+            // the returned direction and distance are those of the returned point, up to the rounding
+            // of the point itself (off_tol) and of a unit vector
+            if (full) {
+                const vec3<ld> dx = x - vec_cast<ld>(tc.p), wi = vec_cast<ld>(ls.wi);
+                const ld dist = length(dx), wl = length(wi);
+                const ld ang_tol = 4 * off_tol / dist + 64 * detail::eps<T>();
+                const bool unit = std::abs(wl - 1) <= 64 * detail::eps<T>();
+                const bool aligned = unit && length(wi / wl - dx / dist) <= ang_tol;
+                const bool dist_ok = std::abs(static_cast<ld>(ls.distance) - dist) <= 4 * off_tol + 64 * detail::eps<T>() * dist;
+                if (!(aligned && dist_ok)) ++rep.geometry_off;
+            }
             // the integrand is evaluated at the sampled point projected onto the light, in long
             // double: rounding of the returned world point is not the sampler's density
             const vec3<ld> w = normalize((L.ux * (a + F.x0) + L.uy * (b + F.y0)) - F.nf * F.h);
@@ -449,6 +461,7 @@ inline std::string format_table(const stress_report* reports, std::size_t count)
     row("negative pdf", [&](const R& r) { return pct(r.negative_pdf, r.samples); });
     row("NaN point", [&](const R& r) { return pct(r.nan_point, r.samples); });
     row("point off the rectangle", [&](const R& r) { return pct(r.off_rect, r.valid_samples); });
+    row("wi or distance not those of the point", [&](const R& r) { return pct(r.geometry_off, r.valid_samples); });
     row("pdf 0 although visible", [&](const R& r) { return pct(r.invalid_visible, r.samples); });
     row("pdf vs density > 1e-2", [&](const R& r) { return pct(r.pdf_off_1e2, r.valid_samples); });
     row("pdf vs density > 2x", [&](const R& r) { return pct(r.pdf_off_2x, r.valid_samples); });
@@ -479,7 +492,7 @@ inline std::string format_json(const stress_report& r) {
     o << "{\"method\":\"" << r.method << "\",\"precision\":\"" << r.precision << "\",\"category\":\"" << r.category
       << "\",\"configs\":" << r.configs << ",\"configs_visible\":" << r.configs_visible << ",\"samples\":" << r.samples
       << ",\"valid_samples\":" << r.valid_samples << ",\"nan_pdf\":" << r.nan_pdf << ",\"inf_pdf\":" << r.inf_pdf
-      << ",\"negative_pdf\":" << r.negative_pdf << ",\"nan_point\":" << r.nan_point << ",\"off_rect\":" << r.off_rect
+      << ",\"negative_pdf\":" << r.negative_pdf << ",\"nan_point\":" << r.nan_point << ",\"off_rect\":" << r.off_rect << ",\"geometry_off\":" << r.geometry_off
       << ",\"invalid_visible\":" << r.invalid_visible << ",\"pdf_off_1e-2\":" << r.pdf_off_1e2
       << ",\"pdf_off_2x\":" << r.pdf_off_2x << ",\"map_off_1e-3\":" << r.map_off_1e3
       << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"pdf_dir_off_1e-3\":" << r.pdf_dir_off_1e3 << ",\"inverse_tested\":" << r.inverse_tested
