@@ -40,17 +40,22 @@ bool load(const std::string& path, std::vector<float>& px, int& w, int& h) {
         for (size_t c = 0; c < 3; ++c) px[i * 3 + c] = all[i * static_cast<size_t>(spec.nchannels) + c];
     return true;
 }
+/// Two images of the same size (2: unreadable, 1: sizes differ, 0: loaded).
+int load_pair(const char* pa, const char* pb, std::vector<float>& a, std::vector<float>& b) {
+    int wa, ha, wb, hb;
+    if (!load(pa, a, wa, ha) || !load(pb, b, wb, hb)) return 2;
+    if (wa != wb || ha != hb) {
+        std::fprintf(stderr, "compare: sizes differ\n");
+        return 1;
+    }
+    return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc >= 4 && std::strcmp(argv[1], "same") == 0) {
         std::vector<float> a, b;
-        int wa, ha, wb, hb;
-        if (!load(argv[2], a, wa, ha) || !load(argv[3], b, wb, hb)) return 2;
-        if (wa != wb || ha != hb) {
-            std::fprintf(stderr, "compare: sizes differ\n");
-            return 1;
-        }
+        if (const int rc = load_pair(argv[2], argv[3], a, b)) return rc;
         size_t diff = 0;
         for (size_t i = 0; i < a.size(); ++i)
             if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) ++diff;
@@ -101,12 +106,7 @@ int main(int argc, char** argv) {
     if (argc >= 4 && std::strcmp(argv[1], "close") == 0) {  // noise-free images equal up to float rounding
         const double rel = argc >= 5 ? std::atof(argv[4]) : 1e-5;
         std::vector<float> a, b;
-        int wa, ha, wb, hb;
-        if (!load(argv[2], a, wa, ha) || !load(argv[3], b, wb, hb)) return 2;
-        if (wa != wb || ha != hb) {
-            std::fprintf(stderr, "compare: sizes differ\n");
-            return 1;
-        }
+        if (const int rc = load_pair(argv[2], argv[3], a, b)) return rc;
         size_t bad = 0;
         double worst = 0;
         for (size_t i = 0; i < a.size(); ++i) {
