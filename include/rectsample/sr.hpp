@@ -135,16 +135,15 @@ template <class T> RECTSAMPLE_SR_INLINE scale_factor<T> rescale_factor(const T& 
     return f;
 }
 
-/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field, or a
-/// direction that is not a unit vector) get valid = false and zeros. x * 0 == 0 exactly when x
-/// is finite, so one comparison tests all.
+/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field) get
+/// valid = false and zeros. x * 0 == 0 exactly when x is finite, so one comparison tests all.
+/// (sample() makes wi a unit vector itself; the textbook map also asks unit_direction.)
 template <class T>
-RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s) {
+RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s, const mask_t<T>& unit_direction = mask_t<T>(true)) {
     const T z = lit<T>(0);
     const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z +
                   s.distance * z;
-    const T w2 = dot(s.wi, s.wi);  // 1 up to rounding; far from it only if the map broke down
-    s.valid = s.valid && any == z && s.pdf > z && w2 > lit<T>(0.5) && w2 < lit<T>(1.5);
+    s.valid = s.valid && any == z && s.pdf > z && unit_direction;
     const vec3<T> zero{z, z, z};
     s.point = select(s.valid, s.point, zero);
     s.wi = select(s.valid, s.wi, zero);
@@ -730,7 +729,10 @@ private:
         r.pdf = lit<T>(1) / textbook_S_;
         r.uv = {a / lx_, b / ly_};
         r.valid = valid_;
-        return detail::finish(r);
+        // the textbook map breaks down at extreme scales (wi = 0 and distance = inf for a 6e32
+        // light, libFuzzer): such a sample is invalid, not a valid one with a broken direction
+        const T w2 = dot(r.wi, r.wi);
+        return detail::finish(r, mask_and<mask_t<T>>(w2 > lit<T>(0.5), w2 < lit<T>(1.5)));
     }
     vec2<T> textbook_invert(const T& a, const T& b) const {
         using std::acos;
