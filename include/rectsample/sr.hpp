@@ -68,6 +68,13 @@ struct sr_params {
 };
 
 namespace detail {
+/// sqrt of the smallest normal number of S, exactly (a power of two), at compile time.
+template <class S> constexpr long double sqrt_min_normal() {
+    long double r = 1;
+    for (int k = 0; k < (1 - std::numeric_limits<S>::min_exponent + 1) / 2; ++k) r *= 0.5L;
+    return r;
+}
+static_assert(sqrt_min_normal<float>() == 0x1p-63L && sqrt_min_normal<double>() == 0x1p-511L, "sqrt(min normal)");
 template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
     return {a.s * b.c + a.c * b.s, a.c * b.c - a.s * b.s};
 }
@@ -300,7 +307,8 @@ private:
         // of T and nothing computed from them holds (libFuzzer: a light 1e8 times longer than
         // wide seen from 1e-24 of its length above its plane gave pdfs 1e14 too small). Only
         // such a point (within ~1e-18 of the light's size of its plane, in float) gets no sample.
-        const T h_min = lit<T>(8 * std::sqrt(static_cast<long double>(std::numeric_limits<scalar_t<T>>::min())));
+        constexpr long double h_min_v = 8 * detail::sqrt_min_normal<scalar_t<T>>();  // 2^-60 (float), 2^-508 (double)
+        const T h_min = lit<T>(h_min_v);
         valid_ = mask_and<M>(valid_, h >= h_min);
         if (map) map_setup(vos_raw);
     }
