@@ -25,14 +25,21 @@ struct light_inverse {
 };
 
 namespace detail {
+/// wi has about unit length (|wi|^2 in (0.5, 1.5)): false only where a map broke down (its
+/// squares left the range of T), never for rounding.
+template <class T>
+RECTSAMPLE_INLINE mask_t<T> unit_direction(const vec3<T>& wi) {
+    const T w2 = dot(wi, wi);
+    return mask_and<mask_t<T>>(w2 > lit<T>(0.5), w2 < lit<T>(1.5));
+}
+
 /// Zero every field of the invalid lanes so that no NaN or Inf escapes; a sample whose direction
 /// is not a unit vector (a map that broke down) or whose distance is not finite is invalid too.
 template <class T>
 RECTSAMPLE_INLINE light_sample<T> sanitize(light_sample<T> s) {
     const vec3<T> zero{lit<T>(0), lit<T>(0), lit<T>(0)};
-    const T w2 = dot(s.wi, s.wi);
     s.valid = s.valid && isfinite(s.pdf) && s.pdf > lit<T>(0) && all_finite(s.point) && all_finite(s.wi) &&
-              isfinite(s.distance) && w2 > lit<T>(0.5) && w2 < lit<T>(1.5);
+              isfinite(s.distance) && unit_direction(s.wi);
     s.point = select(s.valid, s.point, zero);
     s.wi = select(s.valid, s.wi, zero);
     s.distance = select<T>(s.valid, s.distance, lit<T>(0));

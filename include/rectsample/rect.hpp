@@ -66,16 +66,18 @@ struct rect_result {
 
 namespace detail {
 template <class T> bool finite3(const vec3<T>& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-/// |v| and v / |v| without squaring v itself: its squares underflow (or overflow) for vectors far
-/// from unit length, so it is divided by its largest component first. False for a zero vector.
-template <class W> bool length_and_unit(const vec3<W>& v, W& len, vec3<W>& unit) {
+/// |v| without squaring v itself (its squares underflow or overflow for vectors far from unit
+/// length): v divided by its largest component first. 0 for a zero vector; not finite when v is not.
+template <class W> W stable_length(const vec3<W>& v) {
     using std::abs;
     const W m = std::max(abs(v.x), std::max(abs(v.y), abs(v.z)));
-    if (!(m > W(0)) || !std::isfinite(m)) return false;
-    const vec3<W> s = v / m;
-    const W l = length(s);
-    unit = s / l;
-    len = m * l;
+    return m > W(0) && std::isfinite(m) ? m * length(v / m) : m;
+}
+/// stable_length(v) and v / |v|. False for a zero or non-finite vector.
+template <class W> bool length_and_unit(const vec3<W>& v, W& len, vec3<W>& unit) {
+    len = stable_length(v);
+    if (!(len > W(0)) || !std::isfinite(len)) return false;
+    unit = v / len;
     return true;
 }
 }  // namespace detail
@@ -162,9 +164,7 @@ rect_result<T> make_rect_from_corners(const vec3<T>& p0, const vec3<T>& p1, cons
         r.status = rect_status::not_planar;
         return r;
     }
-    W lm = 0;
-    vec3<W> um{};
-    if (detail::length_and_unit(miss, lm, um) && !(lm <= W(tolerance) * size)) {
+    if (!(detail::stable_length(miss) <= W(tolerance) * size)) {
         r.status = rect_status::not_rectangular;
         return r;
     }

@@ -116,7 +116,6 @@ template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
         return inverse_power_of_two_f8(m);
     }
 #endif
-
     else if constexpr (is_twin<T>::value) {
         return T{inverse_power_of_two(m.a), inverse_power_of_two(m.b)};
     }
@@ -739,8 +738,7 @@ private:
         r.valid = valid_;
         // the textbook map breaks down at extreme scales (wi = 0 and distance = inf for a 6e32
         // light, libFuzzer): such a sample is invalid, not a valid one with a broken direction
-        const T w2 = dot(r.wi, r.wi);
-        return detail::finish(r, mask_and<mask_t<T>>(w2 > lit<T>(0.5), w2 < lit<T>(1.5)));
+        return detail::finish(r, detail::unit_direction(r.wi));
     }
     vec2<T> textbook_invert(const T& a, const T& b) const {
         using std::acos;
