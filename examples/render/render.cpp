@@ -123,6 +123,11 @@ void strata(int n, int& nx, int& ny) {
     ny = n / nx;
 }
 
+/// The aspect ratio rendered with: the camera's, else the image's (glTF: aspectRatio when given).
+float render_aspect(const camera& cam, const render_options& o) {
+    return cam.aspect > 0.f ? cam.aspect : float(o.width) / float(o.height);
+}
+
 struct thread_stats {
     std::uint64_t camera_rays = 0, shadow_rays = 0, bsdf_rays = 0, shading_points = 0, light_samples = 0,
                   lights_culled = 0;
@@ -171,7 +176,7 @@ struct integrator_base {
         const float size = std::max({max_comp(ext), std::abs(max_comp(s.bounds_max)), std::abs(max_comp(s.bounds_min * -1.f)), 1e-6f});
         eps = 2e-5f * size;
         strata(o.light_samples, nx, ny);
-        const float aspect = cam.aspect > 0.f ? cam.aspect : float(o.width) / float(o.height);
+        const float aspect = render_aspect(cam, o);
         tan_y = std::tan(cam.yfov * 0.5f);
         tan_x = tan_y * aspect;
     }
@@ -551,7 +556,7 @@ image render(const scene& s, const render_options& opt, render_stats& stats) {
         cam = frame_bounds(s, float(opt.width) / float(opt.height));
     }
     stats.used_camera = cam;
-    stats.aspect = cam.aspect > 0.f ? cam.aspect : float(opt.width) / float(opt.height);
+    stats.aspect = render_aspect(cam, opt);
     const auto t0 = clock_type::now();
     const embree_scene es(s);
     stats.setup_s = std::chrono::duration<double>(clock_type::now() - t0).count();

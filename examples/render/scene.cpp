@@ -697,9 +697,6 @@ bool read_file(const std::string& path, std::vector<unsigned char>& data) {
     return !f.bad();
 }
 
-}  // namespace
-
-namespace {
 /// Texel index i of an axis of n texels under a wrap mode.
 size_t wrap_texel(long i, long n, texture_sampler::wrap w) {
     switch (w) {
