@@ -276,10 +276,16 @@ def main():
     ap.add_argument("--block", type=int, default=8)
     ap.add_argument("--variant", default="")
     a = ap.parse_args()
+    out_dir = os.path.dirname(os.path.abspath(a.output))
+    if not os.path.isdir(out_dir) or not os.access(out_dir, os.W_OK):
+        raise SystemExit("mitsuba_reference: %s: cannot write there" % a.output)
     import mitsuba as mi
     variant = a.variant or ("llvm_ad_rgb" if "llvm_ad_rgb" in mi.variants() else "scalar_rgb")
     mi.set_variant(variant)
-    doc, buffers = load_gltf(a.scene)
+    try:
+        doc, buffers = load_gltf(a.scene)
+    except (OSError, ValueError, KeyError, IndexError, struct.error) as e:  # missing, truncated, malformed
+        raise SystemExit("mitsuba_reference: %s: cannot read the glTF (%s)" % (a.scene, e))
     cam = scene_camera(doc, a.width, a.height)
     if cam is None:
         if not a.camera_json:
@@ -288,7 +294,10 @@ def main():
         if abs(cam["aspect"] - a.width / a.height) > 1e-3:
             raise SystemExit("mitsuba_reference: the sidecar's aspect differs from the image's")
     with tempfile.TemporaryDirectory() as tmp:
-        scene = mi.load_dict(scene_dict(doc, buffers, tmp, cam, a.width, a.height, a.spp))
+        try:  # out-of-range accessors, NaN vertices (Mitsuba refuses the mesh), ...
+            scene = mi.load_dict(scene_dict(doc, buffers, tmp, cam, a.width, a.height, a.spp))
+        except (ValueError, KeyError, IndexError, RuntimeError) as e:
+            raise SystemExit("mitsuba_reference: %s: cannot build the Mitsuba scene (%s)" % (a.scene, e))
         img = np.array(mi.render(scene, spp=a.spp), dtype=np.float64)[:, :, :3]
     mi.Bitmap(img.astype(np.float32)).write(a.output)
     print("mitsuba_reference: %s (%s, %dx%d, %d spp)" % (a.output, variant, a.width, a.height, a.spp))
