@@ -438,7 +438,9 @@ struct loader {
         s.triangles.push_back({{base, base + 2, base + 3}, mi, light_index});
     }
 
-    /// Emissive primitive -> rectangle light, or a warning if it is not a rectangle.
+    /// Emissive primitive -> rectangle light(s), or a warning for what is not a rectangle. Two
+    /// triangles are checked as one quad (a broken quad is an error); any other triangulation is
+    /// cut into planar pieces, each of which becomes a light if it tiles a rectangle.
     void emitter(const std::string& label, size_t first_tri, size_t tri_count, int material_index) {
         const material& mat = s.materials[static_cast<size_t>(material_index)];
         double area = 0, extent = 0;
@@ -451,9 +453,7 @@ struct loader {
         if (!(area > 1e-12 * std::max(1.0, extent * extent)))
             throw scene_error(label + ": emissive geometry has zero area");
         if (tri_count != 2) {
-            s.warnings.push_back(label + ": emissive but not a rectangle (" + std::to_string(tri_count) +
-                                 " triangles): seen directly, not light-sampled");
-            ++s.emitters_not_rectangles;
+            planar_pieces(label, first_tri, tri_count, material_index, extent);
             return;
         }
         // the two triangles must share one edge and have 4 distinct corners
@@ -493,15 +493,185 @@ struct loader {
         }
         // the rectangle's normal must agree with triangle A's geometric normal
         const v3 na = rectsample::cross(s.positions[A.v[1]] - s.positions[A.v[0]], s.positions[A.v[2]] - s.positions[A.v[0]]);
+        if (!add_rect_light(label, {c0, c1, c2, c3}, na, mat, {first_tri, first_tri + 1}))
+            throw scene_error(label + ": internal error: rectangle orientation");
+    }
+
+    /// A light from corners c0..c3 in cycle order, facing the side of `normal`; false if they do
+    /// not make one within the tolerance.
+    bool add_rect_light(const std::string& name, std::array<v3, 4> c, const v3& normal, const material& mat,
+                        const std::vector<size_t>& tris) {
+        const rectsample::sidedness sides =
+            mat.double_sided ? rectsample::sidedness::two_sided : rectsample::sidedness::one_sided;
+        auto r = rectsample::make_rect_from_corners(c[0], c[1], c[2], c[3], sides, opt.rect_tolerance);
+        if (r.ok() && rectsample::dot(r.value.n, normal) < 0)  // the other cycle: the triangles' front face
+            r = rectsample::make_rect_from_corners(c[0], c[3], c[2], c[1], sides, opt.rect_tolerance);
+        if (!r.ok() || !(rectsample::dot(r.value.n, normal) > 0)) return false;
         rect_light L;
         L.shape = r.value;
-        if (rectsample::dot(na, L.shape.n) < 0) throw scene_error(label + ": internal error: rectangle orientation");
         L.radiance = mat.emission;
-        L.name = label;
+        L.name = name;
         const auto li = static_cast<std::int32_t>(s.lights.size());
         s.lights.push_back(L);
-        s.triangles[first_tri].light = li;
-        s.triangles[first_tri + 1].light = li;
+        for (size_t t : tris) s.triangles[t].light = li;
+        return true;
+    }
+
+    /// Any triangulation of emissive geometry: triangles joined where they share a corner and
+    /// face the same way (a subdivided panel, several panels, the faces of a box); each such
+    /// planar piece is a light if its triangles tile their convex hull and that hull is a rectangle.
+    void planar_pieces(const std::string& label, size_t first_tri, size_t tri_count, int material_index, double extent) {
+        const material& mat = s.materials[static_cast<size_t>(material_index)];
+        const double tol = double(opt.rect_tolerance) * extent;  // corners closer than this are one
+        // 1. merge corners within tol (a hash grid of cell tol: neighbours are in the 27 cells around)
+        std::map<std::array<long long, 3>, std::vector<std::uint32_t>> grid;
+        std::map<std::uint32_t, std::uint32_t> rep;  // vertex -> its representative
+        auto cell = [&](const v3& q, int dx, int dy, int dz) {
+            return std::array<long long, 3>{static_cast<long long>(std::floor(double(q.x) / tol)) + dx,
+                                            static_cast<long long>(std::floor(double(q.y) / tol)) + dy,
+                                            static_cast<long long>(std::floor(double(q.z) / tol)) + dz};
+        };
+        auto representative = [&](std::uint32_t v) {
+            const auto it = rep.find(v);
+            if (it != rep.end()) return it->second;
+            const v3 q = s.positions[v];
+            for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dz = -1; dz <= 1; ++dz) {
+                        const auto g = grid.find(cell(q, dx, dy, dz));
+                        if (g == grid.end()) continue;
+                        for (std::uint32_t w : g->second)
+                            if (double(rectsample::length(s.positions[w] - q)) <= tol) return rep[v] = w;
+                    }
+            grid[cell(q, 0, 0, 0)].push_back(v);
+            return rep[v] = v;
+        };
+        // 2. unit normals (zero-area triangles emit nothing and join nothing)
+        std::vector<v3> normal(tri_count);
+        std::vector<bool> flat(tri_count, false);
+        std::map<std::uint32_t, std::vector<size_t>> at;  // representative corner -> triangles
+        for (size_t k = 0; k < tri_count; ++k) {
+            const auto& tr = s.triangles[first_tri + k];
+            const v3 a = s.positions[tr.v[0]], b = s.positions[tr.v[1]], c = s.positions[tr.v[2]];
+            const v3 n = rectsample::cross(b - a, c - a);
+            const float ln = rectsample::length(n);
+            flat[k] = !(double(ln) > 1e-12 * extent * extent);
+            normal[k] = flat[k] ? v3{0.f, 0.f, 0.f} : n / ln;
+            if (flat[k]) continue;
+            for (int e = 0; e < 3; ++e) at[representative(tr.v[e])].push_back(k);
+        }
+        // 3. pieces: union of triangles sharing a corner with parallel normals of the same orientation
+        std::vector<size_t> parent(tri_count);
+        for (size_t k = 0; k < tri_count; ++k) parent[k] = k;
+        auto root = [&](size_t k) {  // (iterative, halving the path: no recursion depth on big meshes)
+            while (parent[k] != k) k = parent[k] = parent[parent[k]];
+            return k;
+        };
+        const float parallel = 1.f - opt.rect_tolerance;
+        for (const auto& corner : at)
+            for (size_t i = 0; i < corner.second.size(); ++i)
+                for (size_t j = i + 1; j < corner.second.size(); ++j) {
+                    const size_t a = corner.second[i], b = corner.second[j];
+                    if (rectsample::dot(normal[a], normal[b]) >= parallel) parent[root(a)] = root(b);
+                }
+        std::map<size_t, std::vector<size_t>> pieces;  // root -> triangles (in file order)
+        for (size_t k = 0; k < tri_count; ++k)
+            if (!flat[k]) pieces[root(k)].push_back(k);
+        // 4. each piece: planar, tiling its convex hull, and the hull a rectangle
+        size_t not_rect = 0, index = 0;
+        for (const auto& piece : pieces) {
+            ++index;
+            std::vector<size_t> tris;
+            for (size_t k : piece.second) tris.push_back(first_tri + k);
+            const std::string name = pieces.size() == 1 ? label : label + " piece " + std::to_string(index);
+            if (!rect_piece(name, tris, mat)) ++not_rect;
+        }
+        if (not_rect > 0) {
+            s.warnings.push_back(label + ": emissive but not a rectangle (" + std::to_string(tri_count) + " triangles" +
+                                 (pieces.size() > 1 ? ", " + std::to_string(not_rect) + " of " +
+                                                          std::to_string(pieces.size()) + " planar pieces"
+                                                    : std::string()) +
+                                 "): seen directly, not light-sampled");
+            ++s.emitters_not_rectangles;
+        }
+    }
+
+    /// One planar piece -> a rectangle light, if it is one (see planar_pieces).
+    bool rect_piece(const std::string& name, const std::vector<size_t>& tris, const material& mat) {
+        // the piece's plane: area-weighted normal through its first corner (in double)
+        std::array<double, 3> nsum{0, 0, 0};
+        double area = 0;
+        std::vector<std::uint32_t> verts;
+        for (size_t t : tris) {
+            const auto& tr = s.triangles[t];
+            const v3 a = s.positions[tr.v[0]], b = s.positions[tr.v[1]], c = s.positions[tr.v[2]];
+            const v3 n = rectsample::cross(b - a, c - a);
+            nsum[0] += double(n.x), nsum[1] += double(n.y), nsum[2] += double(n.z);
+            area += 0.5 * double(rectsample::length(n));
+            verts.insert(verts.end(), {tr.v[0], tr.v[1], tr.v[2]});
+        }
+        const double nl = std::sqrt(nsum[0] * nsum[0] + nsum[1] * nsum[1] + nsum[2] * nsum[2]);
+        if (!(nl > 0)) return false;
+        const std::array<double, 3> n{nsum[0] / nl, nsum[1] / nl, nsum[2] / nl};
+        // an in-plane basis (e1, e2) with e1 x e2 = n: counter-clockwise in it is the front face
+        const std::array<double, 3> t0 = std::abs(n[0]) < 0.6 ? std::array<double, 3>{1, 0, 0} : std::array<double, 3>{0, 1, 0};
+        const double tn = t0[0] * n[0] + t0[1] * n[1] + t0[2] * n[2];
+        std::array<double, 3> e1{t0[0] - tn * n[0], t0[1] - tn * n[1], t0[2] - tn * n[2]};
+        const double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+        for (double& c : e1) c /= l1;
+        const std::array<double, 3> e2{n[1] * e1[2] - n[2] * e1[1], n[2] * e1[0] - n[0] * e1[2], n[0] * e1[1] - n[1] * e1[0]};
+        const v3 o = s.positions[verts[0]];
+        struct pt {
+            double x, y;
+            std::uint32_t v;
+        };
+        std::vector<pt> q;
+        double size = 0, off_plane = 0;
+        for (std::uint32_t v : verts) {
+            const v3 d = s.positions[v] - o;
+            const double dx = double(d.x), dy = double(d.y), dz = double(d.z);
+            q.push_back({dx * e1[0] + dy * e1[1] + dz * e1[2], dx * e2[0] + dy * e2[1] + dz * e2[2], v});
+            off_plane = std::max(off_plane, std::abs(dx * n[0] + dy * n[1] + dz * n[2]));
+            size = std::max(size, std::sqrt(dx * dx + dy * dy + dz * dz));
+        }
+        const double tol = double(opt.rect_tolerance) * size;
+        if (!(off_plane <= tol)) return false;
+        // convex hull, counter-clockwise (Andrew's monotone chain), then drop corners that lie
+        // on the line of their neighbours (the midpoints of a subdivided edge)
+        std::sort(q.begin(), q.end(), [](const pt& a, const pt& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+        auto turn = [](const pt& a, const pt& b, const pt& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); };
+        std::vector<pt> hull(2 * q.size());
+        size_t k = 0;
+        for (size_t i = 0; i < q.size(); ++i) {
+            while (k >= 2 && turn(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+            hull[k++] = q[i];
+        }
+        for (size_t i = q.size() - 1, lo = k + 1; i-- > 0;) {
+            while (k >= lo && turn(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+            hull[k++] = q[i];
+        }
+        hull.resize(k > 0 ? k - 1 : 0);
+        for (bool dropped = true; dropped && hull.size() > 3;) {
+            dropped = false;
+            for (size_t i = 0; i < hull.size(); ++i) {
+                const pt& a = hull[(i + hull.size() - 1) % hull.size()];
+                const pt& c = hull[(i + 1) % hull.size()];
+                const double base = std::hypot(c.x - a.x, c.y - a.y);
+                if (std::abs(turn(a, hull[i], c)) <= tol * base) {  // distance to the line a-c <= tol
+                    hull.erase(hull.begin() + static_cast<std::ptrdiff_t>(i));
+                    dropped = true;
+                    break;
+                }
+            }
+        }
+        if (hull.size() != 4) return false;
+        double hull_area = 0;
+        for (size_t i = 0; i < 4; ++i) hull_area += 0.5 * turn(hull[0], hull[i], hull[(i + 1) % 4]);
+        // the triangles tile the hull: no hole (less area), no overlap or fold (more)
+        if (!(std::abs(area - hull_area) <= 4.0 * double(opt.rect_tolerance) * hull_area)) return false;
+        const v3 nf{float(n[0]), float(n[1]), float(n[2])};
+        return add_rect_light(name, {s.positions[hull[0].v], s.positions[hull[1].v], s.positions[hull[2].v], s.positions[hull[3].v]},
+                              nf, mat, tris);
     }
 
     void primitive(const tinygltf::Mesh& mesh, int mi, size_t pi, const mat4& world) {

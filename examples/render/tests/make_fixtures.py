@@ -76,6 +76,43 @@ def quad(y, x0, x1, z0, z1, down):
     return p, ([0, 1, 2, 0, 2, 3] if down else [0, 2, 1, 0, 3, 2])
 
 
+def grid(y, x0, x1, z0, z1, nx, nz, down):
+    """quad() cut into nx x nz cells sharing their corners (a subdivided panel), same winding."""
+    p = [[x0 + (x1 - x0) * i / nx, y, z0 + (z1 - z0) * k / nz] for k in range(nz + 1) for i in range(nx + 1)]
+    idx = []
+    for k in range(nz):
+        for i in range(nx):
+            a, b, c, e = k * (nx + 1) + i, k * (nx + 1) + i + 1, (k + 1) * (nx + 1) + i + 1, (k + 1) * (nx + 1) + i
+            idx += [a, b, c, a, c, e] if down else [a, c, b, a, e, c]
+    return p, idx
+
+
+def box_faces(lo, hi):
+    """The six faces of an axis-aligned box as (corner, e1, e2) with e1 x e2 pointing outwards."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    dx, dy, dz = [x1 - x0, 0, 0], [0, y1 - y0, 0], [0, 0, z1 - z0]
+    return [([x0, y0, z0], dz, dy), ([x1, y0, z0], dy, dz), ([x0, y0, z0], dx, dz),
+            ([x0, y1, z0], dz, dx), ([x0, y0, z0], dy, dx), ([x0, y0, z1], dx, dy)]
+
+
+def face_quad(corner, e1, e2):
+    c = corner
+    return ([c, [c[i] + e1[i] for i in range(3)], [c[i] + e1[i] + e2[i] for i in range(3)],
+             [c[i] + e2[i] for i in range(3)]], [0, 1, 2, 0, 2, 3])
+
+
+def merged(quads):
+    """Quads as one primitive with shared corners (one vertex per distinct position)."""
+    pos, idx = [], []
+    for p, q in quads:
+        for i in q:
+            key = [round(c, 9) for c in p[i]]
+            if key not in pos:
+                pos.append(key)
+            idx.append(pos.index(key))
+    return pos, idx
+
+
 def look_down(angle_deg):
     """Quaternion rotating -Z (glTF camera forward) down by angle about +X."""
     a = math.radians(-angle_deg) / 2.0
@@ -154,6 +191,25 @@ def main():
     for label, t in (("a", tex_a), ("b", tex_b)):
         write("plane_albedo_%s.gltf" % label, doc([("plane", plane[0], plane[1],
                                                     diffuse([srgb_to_linear(c / 255.0) for c in t])), lamp], cam))
+
+    # emissive geometry that is not two triangles: the same light as a 3 x 2 subdivided panel
+    # (one rectangle light, as plane_emissive.gltf's), an emissive box in one primitive (six
+    # one-sided lights, as the same box in six two-triangle quads) and an L of three cells (no light)
+    panel = grid(1.5, -0.4, 0.4, -0.7, 0.3, 3, 2, down=True)
+    write("plane_emissive_subdivided.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                                 ("subdivided light", panel[0], panel[1], emitter(10.0))], cam))
+    faces = [face_quad(*f) for f in box_faces([-0.3, 1.1, -0.5], [0.3, 1.5, 0.1])]
+    box = merged(faces)
+    write("plane_emissive_box.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                         ("light box", box[0], box[1], emitter(4.0))], cam))
+    write("plane_emissive_box_faces.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))] +
+                                               [("light box face %d" % k, f[0], f[1], emitter(4.0))
+                                                for k, f in enumerate(faces)], cam))
+    cells = [face_quad([x, 1.5, z], [0, 0, 0.3], [0.3, 0, 0]) for x, z in ((-0.3, -0.6), (0.0, -0.6), (0.0, -0.3))]
+    ell = merged(cells)
+    write("plane_emissive_l_shape.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                             ("L light", ell[0], ell[1], emitter(10.0)),
+                                             ("light", light[0], light[1], emitter(10.0))], cam))
 
     # bad inputs -----------------------------------------------------------------------
     write("zero_area_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),

@@ -64,6 +64,31 @@ add_test(NAME render.albedo.mirror_nearest_is_not_b
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
 set_tests_properties(render.albedo.mirror_nearest_is_not_b PROPERTIES LABELS render PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
 
+# --- emissive geometry that is not two triangles (scene.cpp's planar pieces): a subdivided panel
+#     is plane_emissive.gltf's rectangle light, a box in one primitive its six faces as separate
+#     quads (exact-unoccluded sums the lights it found: a missed one changes the image, as the
+#     last check shows), every face light-sampled correctly, and an L-shaped panel a warning
+function(rsr_same_lights_test name scene_a scene_b)
+  add_test(NAME render.emitters.${name}
+           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
+                   -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene_a} -DSCENE_B=${scene_b}
+                   -DDIR=${_rsr_dir} -DNAME=emitters.${name} "-DA_ARGS=${_rsr_small};${_ref}" "-DB_ARGS=${_rsr_small};${_ref}"
+                   -DMODE=close -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
+  set_tests_properties(render.emitters.${name} PROPERTIES LABELS render ${ARGN})
+endfunction()
+rsr_same_lights_test(subdivided_panel "${_rsr_data}/plane_emissive_subdivided.gltf" "${_rsr_data}/plane_emissive.gltf")
+rsr_same_lights_test(box "${_rsr_data}/plane_emissive_box.gltf" "${_rsr_data}/plane_emissive_box_faces.gltf")
+rsr_same_lights_test(box_is_not_the_panel "${_rsr_data}/plane_emissive_box.gltf" "${_rsr_data}/plane_emissive.gltf"
+                     PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
+foreach(m sr as)
+  rsr_compare_test(analytic.emissive_box.${m} "${_rsr_data}/plane_emissive_box.gltf" reference "${_px};--method;${m}" "${_px};${_ref}")
+endforeach()
+add_test(NAME render.emitters.l_shape_warns
+         COMMAND rectsample-render "${_rsr_data}/plane_emissive_l_shape.gltf" -o "${_rsr_dir}/emitters-l.exr" --no-png
+                 --width 8 --height 8 --spp 1)
+set_tests_properties(render.emitters.l_shape_warns PROPERTIES LABELS render
+                     PASS_REGULAR_EXPRESSION "'L light' primitive 0: emissive but not a rectangle \\(6 triangles\\)")
+
 # --- unbiased methods agree (independent seeds; per-pixel standard errors from the renders)
 set(_bank "${_rsr_scenes}/cornell-ball-size16.gltf")
 rsr_compare_test(agree.area_counts "${_bank}" agree "${_rsr_small};--spp;16;--light-samples;4;--seed;1"
