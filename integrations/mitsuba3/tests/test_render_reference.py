@@ -14,10 +14,14 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 TOOL = ROOT / "examples" / "render" / "tools" / "mitsuba_reference.py"
 RENDER = os.environ.get("RECTSAMPLE_RENDER", "")
-BEVY = ROOT.parent / "shared" / "scenes" / "cornell_box_bevy" / "CornellBox.glb"
+SHARED = ROOT.parent / "shared" / "scenes"
+BEVY = SHARED / "cornell_box_bevy" / "CornellBox.glb"
+# five emissive cubes of one primitive each, light-sampled as 30 rectangle lights (planar pieces);
+# its camera's aspect ratio is 2
+EMISSIVE = SHARED / "EmissiveStrengthTest" / "glTF-Binary" / "EmissiveStrengthTest.glb"
 SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf"]
-if BEVY.exists():
-    SCENES.append(BEVY)
+SCENES += [s for s in (BEVY, EMISSIVE) if s.exists()]
+SIZE = {EMISSIVE.name: ("96", "48")}
 
 
 @pytest.mark.skipif(not (RENDER and os.path.exists(RENDER)), reason="no rectsample-render (RECTSAMPLE_RENDER)")
@@ -25,11 +29,12 @@ if BEVY.exists():
 @pytest.mark.parametrize("method", ["sr", "as"])
 def test_render_matches_mitsuba(scene, method, tmp_path):
     ours = tmp_path / "ours.exr"
-    subprocess.run([RENDER, str(scene), "-o", str(ours), "--stderr-out", str(tmp_path / "ours_err.exr"), "--width", "64",
-                    "--height", "64", "--spp", "64", "--method", method, "--seed", "3", "--quiet", "--no-png"], check=True)
+    w, h = SIZE.get(scene.name, ("64", "64"))
+    subprocess.run([RENDER, str(scene), "-o", str(ours), "--stderr-out", str(tmp_path / "ours_err.exr"), "--width", w,
+                    "--height", h, "--spp", "64", "--method", method, "--seed", "3", "--quiet", "--no-png"], check=True)
     assert json.load(open(tmp_path / "ours.json"))["camera_used"]["yfov"] > 0
     r = subprocess.run([sys.executable, str(TOOL), str(scene), "-o", str(tmp_path / "ref.exr"), "--camera-json",
-                        str(tmp_path / "ours.json"), "--width", "64", "--height", "64", "--spp", "1024", "--variant",
+                        str(tmp_path / "ours.json"), "--width", w, "--height", h, "--spp", "1024", "--variant",
                         "scalar_rgb", "--compare", str(ours)], check=True, capture_output=True, text=True)
     print(r.stdout)
     ratio = float(re.search(r"\(ratio ([0-9.]+)\)", r.stdout).group(1))
