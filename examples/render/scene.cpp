@@ -938,6 +938,10 @@ scene load_gltf(const std::string& path, const load_options& opt) {
             throw scene_error(path + ": requires unsupported extension " + e);
     for (const auto& b : model.buffers)
         if (b.data.empty() && !b.uri.empty()) throw scene_error(path + ": buffer '" + b.uri + "' could not be loaded");
+    if (!model.lights.empty())  // KHR_lights_punctual (tinygltf reads them into model.lights)
+        s.warnings.push_back(path + ": " + std::to_string(model.lights.size()) +
+                             " KHR_lights_punctual light(s) ignored (point, spot and directional lights have no area: "
+                             "only rectangle lights are rendered)");
 
     loader ld{model, opt, s, {}, {}};
     ld.load_materials();

@@ -211,6 +211,16 @@ def main():
                                              ("L light", ell[0], ell[1], emitter(10.0)),
                                              ("light", light[0], light[1], emitter(10.0))], cam))
 
+    # a KHR_lights_punctual point light next to the rectangle light: ignored, with a warning
+    def punctual(d):
+        d["extensionsUsed"] = ["KHR_lights_punctual"]
+        d["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 5.0}]}}
+        d["nodes"].append({"name": "point light", "translation": [0.0, 1.0, 0.0],
+                           "extensions": {"KHR_lights_punctual": {"light": 0}}})
+        d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
+    write("plane_punctual.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                     ("light", light[0], light[1], emitter(10.0))], cam, punctual))
+
     # bad inputs -----------------------------------------------------------------------
     write("zero_area_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),
                                          ("flat light", [[0, 1, 0], [1, 1, 0], [2, 1, 0], [3, 1, 0]],

@@ -89,6 +89,12 @@ add_test(NAME render.emitters.l_shape_warns
 set_tests_properties(render.emitters.l_shape_warns PROPERTIES LABELS render
                      PASS_REGULAR_EXPRESSION "'L light' primitive 0: emissive but not a rectangle \\(6 triangles\\)")
 
+add_test(NAME render.punctual_lights_warn
+         COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png
+                 --width 8 --height 8 --spp 1)
+set_tests_properties(render.punctual_lights_warn PROPERTIES LABELS render
+                     PASS_REGULAR_EXPRESSION "1 KHR_lights_punctual light\\(s\\) ignored")
+
 # --- unbiased methods agree (independent seeds; per-pixel standard errors from the renders)
 set(_bank "${_rsr_scenes}/cornell-ball-size16.gltf")
 rsr_compare_test(agree.area_counts "${_bank}" agree "${_rsr_small};--spp;16;--light-samples;4;--seed;1"
