@@ -179,6 +179,11 @@ int main(int argc, char** argv) {
         const double load_s = std::chrono::duration<double>(clock_type::now() - t_load).count();
         if (!quiet)
             for (const auto& w : s.warnings) std::fprintf(stderr, "rectsample-render: warning: %s\n", w.c_str());
+        if (rsr::is_reference_method(opt.method) && !quiet)
+            for (const auto& L : s.lights)
+                if (!L.textured_triangles.empty())
+                    std::fprintf(stderr, "rectsample-render: warning: %s: exact-unoccluded integrates constant radiance: "
+                                 "the light's emissive texture is taken as 1\n", L.name.c_str());
         if (s.lights.empty() && !quiet)
             std::fprintf(stderr, "rectsample-render: warning: %s has no rectangle light: only emitters seen directly%s\n",
                          scene_path.c_str(), opt.mis ? " and through BSDF samples" : "");

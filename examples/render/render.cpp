@@ -147,7 +147,8 @@ struct hit_info {
     const triangle* tri;
     const material* mat;
     v3 albedo;
-    bool front;  ///< the ray hit the triangle's front face (glTF counter-clockwise winding)
+    float bu, bv;  ///< barycentric coordinates of the hit (weights of the triangle's corners 1 and 2)
+    bool front;    ///< the ray hit the triangle's front face (glTF counter-clockwise winding)
 };
 
 v3 cosine_hemisphere(const v3& n, v2 u) {
@@ -206,6 +207,8 @@ struct integrator_base {
         const triangle& tri = s.triangles[rh.hit.primID];
         const v3 a = s.positions[tri.v[0]], b = s.positions[tri.v[1]], c = s.positions[tri.v[2]];
         const float u = rh.hit.u, v = rh.hit.v, w = 1.f - u - v;
+        h.bu = u;
+        h.bv = v;
         h.p = a * w + b * u + c * v;
         v3 ng = rectsample::cross(b - a, c - a);
         const float lg = rectsample::length(ng);
@@ -240,7 +243,7 @@ struct integrator_base {
     v3 emitted(const hit_info& h) const {
         if (is_black(h.mat->emission)) return {0.f, 0.f, 0.f};
         if (!h.front && !h.mat->double_sided) return {0.f, 0.f, 0.f};
-        return h.mat->emission;
+        return h.mat->emissive_texture >= 0 ? s.emission_at(*h.tri, h.bu, h.bv) : h.mat->emission;
     }
 
     /// Can light k contribute at h at all? (front side of a one-sided light, some corner above the tangent plane)
@@ -341,6 +344,7 @@ struct integrator : integrator_base {
                 sc.samplers.push_back(smp);
             }
             // 2. shading: BSDF x cosine x weight, and shadow rays only for non-zero contributions
+            const bool textured = !L.textured_triangles.empty();
             const v3 fl = mul(f, L.radiance);
             for (std::size_t q = 0; q < sc.drawn.n; ++q) {
                 const methods::sample_t& ls = sc.drawn.ls[q];
@@ -360,7 +364,9 @@ struct integrator : integrator_base {
                 const float len = rectsample::length(d);
                 const float tfar = len - eps;
                 if (!(tfar > 0.f)) continue;
-                push(sc.packet, org, d / len, tfar, fl * w, acc, st);
+                const v3 c = textured ? mul(f, s.light_radiance_at(L, ls.point)) * w : fl * w;
+                if (is_black(c)) continue;  // (a black texel: no shadow ray)
+                push(sc.packet, org, d / len, tfar, c, acc, st);
             }
             st.shading_ticks += ticks() - t1;
         }

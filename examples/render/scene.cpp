@@ -406,9 +406,12 @@ struct loader {
             if (!finite3(mat.emission) || !finite3(mat.base_color) || mat.emission.x < 0 || mat.emission.y < 0 ||
                 mat.emission.z < 0)
                 throw scene_error("material '" + mat.name + "': emission or base colour is not finite and >= 0");
-            if (gm.emissiveTexture.index >= 0 && !is_black(mat.emission))
-                s.warnings.push_back("material '" + mat.name +
-                                     "': emissiveTexture ignored (emitters have the constant emissiveFactor x strength)");
+            if (gm.emissiveTexture.index >= 0 && !is_black(mat.emission)) {  // (sRGB, like the base colour)
+                mat.emissive_texture = texture_for(gm.emissiveTexture.index, "material '" + mat.name + "' emissiveTexture");
+                mat.emissive_texcoord = gm.emissiveTexture.texCoord;
+                mat.emissive_sampler =
+                    sampler_for(gm.emissiveTexture, mat.emissive_texcoord, "material '" + mat.name + "' emissiveTexture");
+            }
             mat.double_sided = gm.doubleSided;
             s.materials.push_back(mat);
         }
@@ -511,6 +514,8 @@ struct loader {
         L.shape = r.value;
         L.radiance = mat.emission;
         L.name = name;
+        if (mat.emissive_texture >= 0)
+            for (size_t t : tris) L.textured_triangles.push_back(static_cast<std::uint32_t>(t));
         const auto li = static_cast<std::int32_t>(s.lights.size());
         s.lights.push_back(L);
         for (size_t t : tris) s.triangles[t].light = li;
@@ -888,6 +893,36 @@ float reduce_coord(float t, texture_sampler::wrap w) {
     }
 }
 }  // namespace
+
+v3 scene::emission_at(const triangle& t, float u, float v) const {
+    const material& mat = materials[static_cast<size_t>(t.material)];
+    if (mat.emissive_texture < 0) return mat.emission;
+    const auto& uvs = mat.emissive_texcoord == 1 ? uv1 : uv0;
+    const v2 ta = uvs[t.v[0]], tb = uvs[t.v[1]], tc = uvs[t.v[2]];
+    const float w = 1.f - u - v;
+    const v2 uv{ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
+    return mul(mat.emission, textures[static_cast<size_t>(mat.emissive_texture)].lookup(uv, mat.emissive_sampler));
+}
+
+v3 scene::light_radiance_at(const rect_light& L, const v3& point) const {
+    if (L.textured_triangles.empty()) return L.radiance;
+    // barycentrics in the light's plane; the triangle where the point is least outside
+    float best = -std::numeric_limits<float>::infinity(), bu = 0.f, bv = 0.f;
+    const triangle* at = nullptr;
+    for (std::uint32_t ti : L.textured_triangles) {
+        const triangle& t = triangles[ti];
+        const v3 a = positions[t.v[0]], e1 = positions[t.v[1]] - a, e2 = positions[t.v[2]] - a, d = point - a;
+        const float d11 = rectsample::dot(e1, e1), d12 = rectsample::dot(e1, e2), d22 = rectsample::dot(e2, e2);
+        const float det = d11 * d22 - d12 * d12;
+        if (!(det > 0.f)) continue;
+        const float p1 = rectsample::dot(d, e1), p2 = rectsample::dot(d, e2);
+        const float u = (d22 * p1 - d12 * p2) / det, v = (d11 * p2 - d12 * p1) / det;
+        const float inside = std::min({u, v, 1.f - u - v});
+        if (inside > best) best = inside, bu = u, bv = v, at = &t;
+        if (inside >= 0.f) break;
+    }
+    return at ? emission_at(*at, bu, bv) : L.radiance;
+}
 
 v3 texture::lookup(v2 uv, const texture_sampler& smp) const {
     if (width <= 0 || height <= 0) return {1.f, 1.f, 1.f};

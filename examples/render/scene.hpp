@@ -42,7 +42,8 @@ struct texture {
 };
 
 /// glTF pbrMetallicRoughness reduced to what the renderer shades: a Lambertian
-/// diffuse of albedo base_color (x texture x COLOR_0), plus emission (emissiveFactor x strength).
+/// diffuse of albedo base_color (x texture x COLOR_0), plus emission (emissiveFactor x strength
+/// x emissiveTexture).
 struct material {
     std::string name;
     v3 base_color{0.8f, 0.8f, 0.8f};
@@ -50,6 +51,9 @@ struct material {
     int base_texcoord = 0;  ///< TEXCOORD_n set of the base colour texture
     texture_sampler base_sampler;
     v3 emission{0.f, 0.f, 0.f};
+    int emissive_texture = -1;  ///< index into scene::textures (emission is then emission x texel)
+    int emissive_texcoord = 0;
+    texture_sampler emissive_sampler;
     bool double_sided = false;
 };
 
@@ -62,8 +66,11 @@ struct triangle {
 /// A rectangle light: the library's definition plus its radiance.
 struct rect_light {
     rectsample::rect<float> shape;
-    v3 radiance;
+    v3 radiance;  ///< constant radiance (the material's emission; its factor when textured)
     std::string name;
+    /// With an emissive texture: the light's triangles, where the radiance at a point is
+    /// looked up (scene::emission_at); empty when the radiance is constant.
+    std::vector<std::uint32_t> textured_triangles;
 };
 
 /// glTF perspective camera in world space (looks along -Z of its node, +Y up).
@@ -90,6 +97,11 @@ struct scene {
     v3 bounds_min{0.f, 0.f, 0.f}, bounds_max{0.f, 0.f, 0.f};
     std::vector<std::string> warnings;
     int emitters_not_rectangles = 0;  ///< emissive primitives seen only directly (and via --mis)
+
+    /// Emitted radiance of triangle t's material at barycentric (u, v) (weights of corners 1, 2).
+    v3 emission_at(const triangle& t, float u, float v) const;
+    /// Radiance of a textured light at a point on it (in the triangle nearest to containing it).
+    v3 light_radiance_at(const rect_light& L, const v3& point) const;
 };
 
 struct load_options {

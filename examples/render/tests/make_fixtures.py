@@ -211,6 +211,34 @@ def main():
                                              ("L light", ell[0], ell[1], emitter(10.0)),
                                              ("light", light[0], light[1], emitter(10.0))], cam))
 
+    # emissive textures (sRGB, x emissiveFactor x strength): a 1x1 texture against the same light
+    # with the texel as its factor, and a 2x1 NEAREST texture against the light cut into two
+    # lights of the two texels
+    def emissive_texture(texels, mag):
+        def add(d):
+            d["images"] = [{"uri": png_rgb(len(texels), 1, texels)}]
+            d["samplers"] = [{"magFilter": mag, "minFilter": mag, "wrapS": 33071, "wrapT": 33071}]
+            d["textures"] = [{"source": 0, "sampler": 0}]
+            d["materials"][1]["emissiveTexture"] = {"index": 0}
+        return add
+    lit_uv = ("light", light[0], light[1], emitter(10.0), {"TEXCOORD_0": uvs})
+    tint = [srgb_to_linear(c / 255.0) for c in tex_a]
+    write("plane_emissive_texture.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])), lit_uv], cam,
+                                            emissive_texture([tex_a], 9729)))
+    tinted = emitter(10.0)
+    tinted["emissiveFactor"] = tint
+    write("plane_emissive_tinted.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                            ("light", light[0], light[1], tinted)], cam))
+    write("plane_emissive_texture_halves.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])), lit_uv],
+                                                   cam, emissive_texture([tex_a, tex_b], 9728)))
+    halves = []
+    for k, (xa, xb, t) in enumerate(((-0.4, 0.0, tex_a), (0.0, 0.4, tex_b))):
+        m = emitter(10.0)
+        m["emissiveFactor"] = [srgb_to_linear(c / 255.0) for c in t]
+        q = quad(1.5, xa, xb, -0.7, 0.3, down=True)
+        halves.append(("light half %d" % k, q[0], q[1], m))
+    write("plane_emissive_halves.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))] + halves, cam))
+
     # a KHR_lights_punctual point light next to the rectangle light: ignored, with a warning
     def punctual(d):
         d["extensionsUsed"] = ["KHR_lights_punctual"]

@@ -17,6 +17,17 @@ function(rsr_compare_test name scene mode a_args b_args)
   set_tests_properties(render.${name} PROPERTIES LABELS render SKIP_REGULAR_EXPRESSION "SKIPPED")
 endfunction()
 
+# Two scenes rendered and compared: scene_a with a_args against scene_b with b_args; further
+# arguments are test properties (e.g. PASS_REGULAR_EXPRESSION for a comparison that must fail).
+function(rsr_pair_test name scene_a scene_b mode a_args b_args)
+  add_test(NAME render.${name}
+           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
+                   -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene_a} -DSCENE_B=${scene_b}
+                   -DDIR=${_rsr_dir} -DNAME=${name} "-DA_ARGS=${a_args}" "-DB_ARGS=${b_args}" -DMODE=${mode}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
+  set_tests_properties(render.${name} PROPERTIES LABELS render ${ARGN})
+endfunction()
+
 function(rsr_fail_test name expect)  # remaining arguments: the renderer's arguments
   set(out "${_rsr_dir}/fail-${name}.exr")
   set(args ${ARGN})
@@ -44,42 +55,28 @@ endforeach()
 
 # --- glTF base colour = factor x texture x COLOR_0, the texture through its sampler (wrap modes,
 #     magFilter) and KHR_texture_transform: noise-free renders against planes of plain factors
-function(rsr_same_albedo_test name scene_a scene_b)
-  add_test(NAME render.albedo.${name}
-           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
-                   -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene_a} -DSCENE_B=${scene_b}
-                   -DDIR=${_rsr_dir} -DNAME=albedo.${name} "-DA_ARGS=${_rsr_small};${_ref}" "-DB_ARGS=${_rsr_small};${_ref}"
-                   -DMODE=close -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
-  set_tests_properties(render.albedo.${name} PROPERTIES LABELS render)
-endfunction()
-rsr_same_albedo_test(vertex_colors "${_rsr_data}/plane_vertex_colors.gltf" "${_rsr_data}/plane_emissive.gltf")
-rsr_same_albedo_test(clamp_to_edge "${_rsr_data}/plane_texture_clamp.gltf" "${_rsr_data}/plane_albedo_b.gltf")
-rsr_same_albedo_test(mirror_nearest "${_rsr_data}/plane_texture_mirror_nearest.gltf" "${_rsr_data}/plane_albedo_a.gltf")
+set(_exact "${_rsr_small};${_ref}")
+rsr_pair_test(albedo.vertex_colors "${_rsr_data}/plane_vertex_colors.gltf" "${_rsr_data}/plane_emissive.gltf" close
+              "${_exact}" "${_exact}")
+rsr_pair_test(albedo.clamp_to_edge "${_rsr_data}/plane_texture_clamp.gltf" "${_rsr_data}/plane_albedo_b.gltf" close
+              "${_exact}" "${_exact}")
+rsr_pair_test(albedo.mirror_nearest "${_rsr_data}/plane_texture_mirror_nearest.gltf" "${_rsr_data}/plane_albedo_a.gltf"
+              close "${_exact}" "${_exact}")
 # ... and the comparison can fail: the mirrored, nearest lookup is not texel B
-add_test(NAME render.albedo.mirror_nearest_is_not_b
-         COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
-                 -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${_rsr_data}/plane_texture_mirror_nearest.gltf
-                 -DSCENE_B=${_rsr_data}/plane_albedo_b.gltf -DDIR=${_rsr_dir} -DNAME=albedo.not_b
-                 "-DA_ARGS=${_rsr_small};${_ref}" "-DB_ARGS=${_rsr_small};${_ref}" -DMODE=close
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
-set_tests_properties(render.albedo.mirror_nearest_is_not_b PROPERTIES LABELS render PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
+rsr_pair_test(albedo.mirror_nearest_is_not_b "${_rsr_data}/plane_texture_mirror_nearest.gltf"
+              "${_rsr_data}/plane_albedo_b.gltf" close "${_exact}" "${_exact}"
+              PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
 
 # --- emissive geometry that is not two triangles (scene.cpp's planar pieces): a subdivided panel
 #     is plane_emissive.gltf's rectangle light, a box in one primitive its six faces as separate
 #     quads (exact-unoccluded sums the lights it found: a missed one changes the image, as the
 #     last check shows), every face light-sampled correctly, and an L-shaped panel a warning
-function(rsr_same_lights_test name scene_a scene_b)
-  add_test(NAME render.emitters.${name}
-           COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
-                   -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene_a} -DSCENE_B=${scene_b}
-                   -DDIR=${_rsr_dir} -DNAME=emitters.${name} "-DA_ARGS=${_rsr_small};${_ref}" "-DB_ARGS=${_rsr_small};${_ref}"
-                   -DMODE=close -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
-  set_tests_properties(render.emitters.${name} PROPERTIES LABELS render ${ARGN})
-endfunction()
-rsr_same_lights_test(subdivided_panel "${_rsr_data}/plane_emissive_subdivided.gltf" "${_rsr_data}/plane_emissive.gltf")
-rsr_same_lights_test(box "${_rsr_data}/plane_emissive_box.gltf" "${_rsr_data}/plane_emissive_box_faces.gltf")
-rsr_same_lights_test(box_is_not_the_panel "${_rsr_data}/plane_emissive_box.gltf" "${_rsr_data}/plane_emissive.gltf"
-                     PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
+rsr_pair_test(emitters.subdivided_panel "${_rsr_data}/plane_emissive_subdivided.gltf" "${_rsr_data}/plane_emissive.gltf"
+              close "${_exact}" "${_exact}")
+rsr_pair_test(emitters.box "${_rsr_data}/plane_emissive_box.gltf" "${_rsr_data}/plane_emissive_box_faces.gltf" close
+              "${_exact}" "${_exact}")
+rsr_pair_test(emitters.box_is_not_the_panel "${_rsr_data}/plane_emissive_box.gltf" "${_rsr_data}/plane_emissive.gltf"
+              close "${_exact}" "${_exact}" PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
 foreach(m sr as)
   rsr_compare_test(analytic.emissive_box.${m} "${_rsr_data}/plane_emissive_box.gltf" reference "${_px};--method;${m}" "${_px};${_ref}")
 endforeach()
@@ -88,6 +85,18 @@ add_test(NAME render.emitters.l_shape_warns
                  --width 8 --height 8 --spp 1)
 set_tests_properties(render.emitters.l_shape_warns PROPERTIES LABELS render
                      PASS_REGULAR_EXPRESSION "'L light' primitive 0: emissive but not a rectangle \\(6 triangles\\)")
+
+# --- emissive textures (x emissiveFactor x strength, sRGB): a 1x1 texture is the light with the
+#     texel as its factor (same seed: equal up to rounding), a 2x1 NEAREST texture the light cut
+#     into two lights of the two texels (independent seeds, within the noise), and not one texel
+set(_tex --method sr ${_rsr_small} --spp 64)
+rsr_pair_test(emissive_texture.constant "${_rsr_data}/plane_emissive_texture.gltf" "${_rsr_data}/plane_emissive_tinted.gltf"
+              close "${_px};--method;sr" "${_px};--method;sr")
+rsr_pair_test(emissive_texture.halves "${_rsr_data}/plane_emissive_texture_halves.gltf"
+              "${_rsr_data}/plane_emissive_halves.gltf" agree "${_tex};--seed;5" "${_tex};--seed;6")
+rsr_pair_test(emissive_texture.halves_are_not_one_texel "${_rsr_data}/plane_emissive_texture_halves.gltf"
+              "${_rsr_data}/plane_emissive_texture.gltf" agree "${_tex};--seed;5" "${_tex};--seed;6"
+              PASS_REGULAR_EXPRESSION "images differ \\(agree\\)")
 
 add_test(NAME render.punctual_lights_warn
          COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png

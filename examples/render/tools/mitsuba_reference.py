@@ -15,7 +15,7 @@ are compared block by block.
 The camera is the scene's first perspective camera, or (for scenes without one) the one the
 renderer used, read from its JSON sidecar (`camera_used`). Base colour textures are
 translated when their factor is 1 and they have no transform; varying vertex colours,
-KHR_texture_transform and EXT_lights_area are not translated (the script refuses
+emissive textures, KHR_texture_transform and EXT_lights_area are not translated (the script refuses
 scenes that use them rather than render something else). Run it with the Python that has
 Mitsuba 3 (integrations/mitsuba3/setup.sh installs one into build/mitsuba-venv).
 """
@@ -198,6 +198,8 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
                 reflectance, uv = texture(doc, buffers, tmp, pbr["baseColorTexture"], prim, base, count)
             strength = m.get("extensions", {}).get("KHR_materials_emissive_strength", {}).get("emissiveStrength", 1.0)
             emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
+            if max(emission) > 0 and "emissiveTexture" in m:
+                raise SystemExit("mitsuba_reference: emissive textures are not translated")
             ply = os.path.join(tmp, "m%d.ply" % count)
             write_ply(ply, pos, nrm, tris, uv)
             shape = {"type": "ply", "filename": ply, "face_normals": nrm is None,
