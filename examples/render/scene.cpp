@@ -514,12 +514,37 @@ struct loader {
         L.shape = r.value;
         L.radiance = mat.emission;
         L.name = name;
-        if (mat.emissive_texture >= 0)
-            for (size_t t : tris) L.textured_triangles.push_back(static_cast<std::uint32_t>(t));
+        if (mat.emissive_texture >= 0) bin_triangles(L, tris);
         const auto li = static_cast<std::int32_t>(s.lights.size());
         s.lights.push_back(L);
         for (size_t t : tris) s.triangles[t].light = li;
         return true;
+    }
+
+    /// A textured light's triangles, binned over its rectangle (rect_light::cell_start).
+    void bin_triangles(rect_light& L, const std::vector<size_t>& tris) const {
+        for (size_t t : tris) L.textured_triangles.push_back(static_cast<std::uint32_t>(t));
+        const int n = std::max(1, std::min(64, static_cast<int>(std::sqrt(double(tris.size())))));
+        L.cells = n;
+        std::vector<std::vector<std::uint32_t>> bins(static_cast<size_t>(n * n));
+        for (size_t t : tris) {
+            float lo[2] = {1.f, 1.f}, hi[2] = {0.f, 0.f};
+            for (std::uint32_t v : s.triangles[t].v) {
+                const v3 d = s.positions[v] - L.shape.s;
+                const float c[2] = {rectsample::dot(d, L.shape.ux) / L.shape.lx, rectsample::dot(d, L.shape.uy) / L.shape.ly};
+                for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
+            }
+            auto cell = [n](float c) { return static_cast<int>(std::max(0.f, std::min(float(n - 1), std::floor(c * float(n))))); };
+            const float pad = 1e-4f;  // triangles on a cell's border belong to both
+            for (int j = cell(lo[1] - pad); j <= cell(hi[1] + pad); ++j)
+                for (int i = cell(lo[0] - pad); i <= cell(hi[0] + pad); ++i)
+                    bins[static_cast<size_t>(j * n + i)].push_back(static_cast<std::uint32_t>(t));
+        }
+        L.cell_start.push_back(0);
+        for (const auto& b : bins) {
+            L.cell_tris.insert(L.cell_tris.end(), b.begin(), b.end());
+            L.cell_start.push_back(static_cast<std::uint32_t>(L.cell_tris.size()));
+        }
     }
 
     /// Any triangulation of emissive geometry: triangles joined where they share a corner and
@@ -531,10 +556,9 @@ struct loader {
         // 1. merge corners within tol (a hash grid of cell tol: neighbours are in the 27 cells around)
         std::map<std::array<long long, 3>, std::vector<std::uint32_t>> grid;
         std::map<std::uint32_t, std::uint32_t> rep;  // vertex -> its representative
-        auto cell = [&](const v3& q, int dx, int dy, int dz) {
-            return std::array<long long, 3>{static_cast<long long>(std::floor(double(q.x) / tol)) + dx,
-                                            static_cast<long long>(std::floor(double(q.y) / tol)) + dy,
-                                            static_cast<long long>(std::floor(double(q.z) / tol)) + dz};
+        auto cell = [&](const v3& q, int dx, int dy, int dz) {  // (clamped: far from the origin, cells merge)
+            auto c = [&](float x) { return static_cast<long long>(std::max(-4e18, std::min(4e18, std::floor(double(x) / tol)))); };
+            return std::array<long long, 3>{c(q.x) + dx, c(q.y) + dy, c(q.z) + dz};
         };
         auto representative = [&](std::uint32_t v) {
             const auto it = rep.find(v);
@@ -906,21 +930,33 @@ v3 scene::emission_at(const triangle& t, float u, float v) const {
 
 v3 scene::light_radiance_at(const rect_light& L, const v3& point) const {
     if (L.textured_triangles.empty()) return L.radiance;
-    // barycentrics in the light's plane; the triangle where the point is least outside
+    // barycentrics in the light's plane; the triangle where the point is least outside, among
+    // those of the point's cell (among all of them if none of those contains it)
     float best = -std::numeric_limits<float>::infinity(), bu = 0.f, bv = 0.f;
     const triangle* at = nullptr;
-    for (std::uint32_t ti : L.textured_triangles) {
-        const triangle& t = triangles[ti];
-        const v3 a = positions[t.v[0]], e1 = positions[t.v[1]] - a, e2 = positions[t.v[2]] - a, d = point - a;
-        const float d11 = rectsample::dot(e1, e1), d12 = rectsample::dot(e1, e2), d22 = rectsample::dot(e2, e2);
-        const float det = d11 * d22 - d12 * d12;
-        if (!(det > 0.f)) continue;
-        const float p1 = rectsample::dot(d, e1), p2 = rectsample::dot(d, e2);
-        const float u = (d22 * p1 - d12 * p2) / det, v = (d11 * p2 - d12 * p1) / det;
-        const float inside = std::min({u, v, 1.f - u - v});
-        if (inside > best) best = inside, bu = u, bv = v, at = &t;
-        if (inside >= 0.f) break;
-    }
+    auto scan = [&](const std::uint32_t* first, const std::uint32_t* last) {
+        for (const std::uint32_t* it = first; it != last; ++it) {
+            const triangle& t = triangles[*it];
+            const v3 a = positions[t.v[0]], e1 = positions[t.v[1]] - a, e2 = positions[t.v[2]] - a, d = point - a;
+            const float d11 = rectsample::dot(e1, e1), d12 = rectsample::dot(e1, e2), d22 = rectsample::dot(e2, e2);
+            const float det = d11 * d22 - d12 * d12;
+            if (!(det > 0.f)) continue;
+            const float p1 = rectsample::dot(d, e1), p2 = rectsample::dot(d, e2);
+            const float u = (d22 * p1 - d12 * p2) / det, v = (d11 * p2 - d12 * p1) / det;
+            const float inside = std::min({u, v, 1.f - u - v});
+            if (inside > best) best = inside, bu = u, bv = v, at = &t;
+            if (inside >= 0.f) return;
+        }
+    };
+    const v3 d0 = point - L.shape.s;
+    const int n = L.cells;
+    auto cell = [n](float c) {  // (clamped as a float: no cast of a value out of int's range)
+        return static_cast<int>(std::max(0.f, std::min(float(n - 1), std::floor(c * float(n)))));
+    };
+    const auto c = static_cast<size_t>(cell(rectsample::dot(d0, L.shape.uy) / L.shape.ly) * n +
+                                       cell(rectsample::dot(d0, L.shape.ux) / L.shape.lx));
+    scan(L.cell_tris.data() + L.cell_start[c], L.cell_tris.data() + L.cell_start[c + 1]);
+    if (!(best >= 0.f)) scan(L.textured_triangles.data(), L.textured_triangles.data() + L.textured_triangles.size());
     return at ? emission_at(*at, bu, bv) : L.radiance;
 }
 

@@ -69,8 +69,12 @@ struct rect_light {
     v3 radiance;  ///< constant radiance (the material's emission; its factor when textured)
     std::string name;
     /// With an emissive texture: the light's triangles, where the radiance at a point is
-    /// looked up (scene::emission_at); empty when the radiance is constant.
+    /// looked up (scene::emission_at); empty when the radiance is constant. They are binned in
+    /// a grid of cells x cells over the rectangle (cell_tris[cell_start[c] .. cell_start[c + 1]]:
+    /// the triangles whose bounds overlap cell c), so that a lookup scans a few of them.
     std::vector<std::uint32_t> textured_triangles;
+    int cells = 0;
+    std::vector<std::uint32_t> cell_start, cell_tris;
 };
 
 /// glTF perspective camera in world space (looks along -Z of its node, +Y up).

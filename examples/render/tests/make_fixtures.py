@@ -231,6 +231,10 @@ def main():
                                             ("light", light[0], light[1], tinted)], cam))
     write("plane_emissive_texture_halves.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])), lit_uv],
                                                    cam, emissive_texture([tex_a, tex_b], 9728)))
+    panel_uv = ("subdivided light", panel[0], panel[1], emitter(10.0),
+                {"TEXCOORD_0": ("VEC2", [((p[0] + 0.4) / 0.8, (p[2] + 0.7) / 1.0) for p in panel[0]])})
+    write("plane_emissive_texture_subdivided.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                                        panel_uv], cam, emissive_texture([tex_a, tex_b], 9728)))
     halves = []
     for k, (xa, xb, t) in enumerate(((-0.4, 0.0, tex_a), (0.0, 0.4, tex_b))):
         m = emitter(10.0)

@@ -94,6 +94,8 @@ rsr_pair_test(emissive_texture.constant "${_rsr_data}/plane_emissive_texture.glt
               close "${_px};--method;sr" "${_px};--method;sr")
 rsr_pair_test(emissive_texture.halves "${_rsr_data}/plane_emissive_texture_halves.gltf"
               "${_rsr_data}/plane_emissive_halves.gltf" agree "${_tex};--seed;5" "${_tex};--seed;6")
+rsr_pair_test(emissive_texture.subdivided "${_rsr_data}/plane_emissive_texture_subdivided.gltf"
+              "${_rsr_data}/plane_emissive_halves.gltf" agree "${_tex};--seed;7" "${_tex};--seed;8")
 rsr_pair_test(emissive_texture.halves_are_not_one_texel "${_rsr_data}/plane_emissive_texture_halves.gltf"
               "${_rsr_data}/plane_emissive_texture.gltf" agree "${_tex};--seed;5" "${_tex};--seed;6"
               PASS_REGULAR_EXPRESSION "images differ \\(agree\\)")
