@@ -15,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 
 namespace rsr {
@@ -117,6 +118,7 @@ struct accessor_view {
     size_t stride = 0, count = 0;
     int component_type = 0, components = 0;
     bool normalized = false;
+    std::shared_ptr<std::vector<unsigned char>> dense;  ///< owns `data` when the accessor had to be built
 };
 
 int component_size(int type) {
@@ -142,44 +144,92 @@ int type_components(int type) {
     }
 }
 
+double read_component(const accessor_view& v, size_t i, int c);
+
+/// Bytes [offset, offset + need) of bufferView `index`, bounds-checked against the view and its buffer.
+const unsigned char* view_bytes(const tinygltf::Model& m, int index, std::uint64_t offset, std::uint64_t need,
+                                const std::string& name) {
+    if (index < 0 || static_cast<size_t>(index) >= m.bufferViews.size())
+        throw scene_error(name + ": bufferView " + std::to_string(index) + " missing or out of range");
+    const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(index)];
+    if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= m.buffers.size())
+        throw scene_error(name + ": buffer " + std::to_string(bv.buffer) + " out of range");
+    const tinygltf::Buffer& b = m.buffers[static_cast<size_t>(bv.buffer)];
+    const std::uint64_t view_end = static_cast<std::uint64_t>(bv.byteOffset) + bv.byteLength;
+    if (view_end > b.data.size())
+        throw scene_error(name + ": bufferView #" + std::to_string(index) + " extends past the end of buffer #" +
+                          std::to_string(bv.buffer) + " (" + std::to_string(view_end) + " > " +
+                          std::to_string(b.data.size()) + " bytes)");
+    if (offset + need > bv.byteLength)
+        throw scene_error(name + ": needs " + std::to_string(offset + need) + " bytes but its bufferView has " +
+                          std::to_string(bv.byteLength));
+    return b.data.data() + bv.byteOffset + offset;
+}
+
 accessor_view view_accessor(const tinygltf::Model& m, int index, const std::string& what) {
     if (index < 0 || static_cast<size_t>(index) >= m.accessors.size())
         throw scene_error(what + ": accessor index " + std::to_string(index) + " out of range (" +
                           std::to_string(m.accessors.size()) + " accessors)");
     const tinygltf::Accessor& a = m.accessors[static_cast<size_t>(index)];
     const std::string name = what + " (accessor #" + std::to_string(index) + ")";
-    if (a.sparse.isSparse) throw scene_error(name + ": sparse accessors are not supported");
-    if (a.bufferView < 0 || static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
-        throw scene_error(name + ": bufferView " + std::to_string(a.bufferView) + " missing or out of range");
-    const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(a.bufferView)];
-    if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= m.buffers.size())
-        throw scene_error(name + ": buffer " + std::to_string(bv.buffer) + " out of range");
-    const tinygltf::Buffer& b = m.buffers[static_cast<size_t>(bv.buffer)];
     const int csize = component_size(a.componentType), ncomp = type_components(a.type);
     if (csize == 0 || ncomp == 0) throw scene_error(name + ": unsupported component type or element type");
     const std::uint64_t elem = static_cast<std::uint64_t>(csize) * static_cast<std::uint64_t>(ncomp);
-    const std::uint64_t stride = bv.byteStride ? static_cast<std::uint64_t>(bv.byteStride) : elem;
-    if (stride < elem) throw scene_error(name + ": byteStride smaller than the element");
     const std::uint64_t count = a.count;
-    const std::uint64_t view_end = static_cast<std::uint64_t>(bv.byteOffset) + bv.byteLength;
-    if (view_end > b.data.size())
-        throw scene_error(name + ": bufferView #" + std::to_string(a.bufferView) + " extends past the end of buffer #" +
-                          std::to_string(bv.buffer) + " (" + std::to_string(view_end) + " > " +
-                          std::to_string(b.data.size()) + " bytes)");
-    if (count > 0) {
-        if (count > (std::uint64_t(1) << 40) / stride) throw scene_error(name + ": absurd element count");
-        const std::uint64_t need = static_cast<std::uint64_t>(a.byteOffset) + stride * (count - 1) + elem;
-        if (need > bv.byteLength)
-            throw scene_error(name + ": " + std::to_string(count) + " elements need " + std::to_string(need) +
-                              " bytes but its bufferView has " + std::to_string(bv.byteLength));
-    }
+    if (count > (std::uint64_t(1) << 40) / elem) throw scene_error(name + ": absurd element count");
     accessor_view v;
-    v.data = b.data.data() + bv.byteOffset + a.byteOffset;
-    v.stride = static_cast<size_t>(stride);
     v.count = static_cast<size_t>(count);
     v.component_type = a.componentType;
     v.components = ncomp;
     v.normalized = a.normalized;
+    if (a.bufferView >= 0) {
+        if (static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
+            throw scene_error(name + ": bufferView " + std::to_string(a.bufferView) + " missing or out of range");
+        const tinygltf::BufferView& bv = m.bufferViews[static_cast<size_t>(a.bufferView)];
+        const std::uint64_t stride = bv.byteStride ? static_cast<std::uint64_t>(bv.byteStride) : elem;
+        if (stride < elem) throw scene_error(name + ": byteStride smaller than the element");
+        if (count > 0 && count > (std::uint64_t(1) << 40) / stride) throw scene_error(name + ": absurd element count");
+        const std::uint64_t need = static_cast<std::uint64_t>(a.byteOffset) + (count > 0 ? stride * (count - 1) + elem : 0);
+        if (need > bv.byteLength)
+            throw scene_error(name + ": " + std::to_string(count) + " elements need " + std::to_string(need) +
+                              " bytes but its bufferView has " + std::to_string(bv.byteLength));
+        v.data = view_bytes(m, a.bufferView, 0, need, name) + a.byteOffset;
+        v.stride = static_cast<size_t>(stride);
+    }
+    if (a.bufferView >= 0 && !a.sparse.isSparse) return v;
+    // glTF: no bufferView means zeros; a sparse accessor replaces some elements of its base.
+    // Either way the elements are copied into a dense array owned by the view.
+    v.dense = std::make_shared<std::vector<unsigned char>>(static_cast<size_t>(count * elem), 0);
+    unsigned char* out = v.dense->data();
+    if (v.data)
+        for (size_t i = 0; i < v.count; ++i) std::memcpy(out + i * elem, v.data + i * v.stride, static_cast<size_t>(elem));
+    if (a.sparse.isSparse) {
+        const auto n = static_cast<std::uint64_t>(a.sparse.count);
+        const int itype = a.sparse.indices.componentType, isize = component_size(itype);
+        if (a.sparse.count < 1 || n > count) throw scene_error(name + ": sparse count out of range");
+        if (itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            itype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            throw scene_error(name + ": sparse indices must be unsigned integers");
+        const unsigned char* ip = view_bytes(m, a.sparse.indices.bufferView, static_cast<std::uint64_t>(a.sparse.indices.byteOffset),
+                                             n * static_cast<std::uint64_t>(isize), name + " sparse indices");
+        const unsigned char* vp = view_bytes(m, a.sparse.values.bufferView, static_cast<std::uint64_t>(a.sparse.values.byteOffset),
+                                             n * elem, name + " sparse values");
+        accessor_view iv;
+        iv.data = ip;
+        iv.stride = static_cast<size_t>(isize);
+        iv.count = static_cast<size_t>(n);
+        iv.component_type = itype;
+        iv.components = 1;
+        for (size_t k = 0; k < iv.count; ++k) {
+            const double at = read_component(iv, k, 0);
+            if (!(at < double(count)))
+                throw scene_error(name + ": sparse index " + std::to_string(static_cast<std::uint64_t>(at)) + " out of range (" +
+                                  std::to_string(count) + " elements)");
+            std::memcpy(out + static_cast<size_t>(at) * elem, vp + k * elem, static_cast<size_t>(elem));
+        }
+    }
+    v.data = out;
+    v.stride = static_cast<size_t>(elem);
     return v;
 }
 
@@ -1005,7 +1055,8 @@ scene load_gltf(const std::string& path, const load_options& opt) {
             if (!line.empty()) s.warnings.push_back("tinygltf: " + line);
     }
     for (const std::string& e : model.extensionsRequired)
-        if (e != "KHR_materials_emissive_strength" && e != "EXT_lights_area" && e != "KHR_texture_transform")
+        if (e != "KHR_materials_emissive_strength" && e != "EXT_lights_area" && e != "KHR_texture_transform" &&
+            e != "KHR_mesh_quantization")
             throw scene_error(path + ": requires unsupported extension " + e);
     for (const auto& b : model.buffers)
         if (b.data.empty() && !b.uri.empty()) throw scene_error(path + ": buffer '" + b.uri + "' could not be loaded");

@@ -113,6 +113,18 @@ def merged(quads):
     return pos, idx
 
 
+def add_view(d, data):
+    """Append bytes to buffer 0 (a data URI) as a new bufferView; returns its index."""
+    blob = bytearray(base64.b64decode(d["buffers"][0]["uri"].split(",", 1)[1]))
+    while len(blob) % 4:
+        blob.append(0)
+    d["bufferViews"].append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(data)})
+    blob.extend(data)
+    d["buffers"][0] = {"byteLength": len(blob),
+                       "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(blob)).decode()}
+    return len(d["bufferViews"]) - 1
+
+
 def look_down(angle_deg):
     """Quaternion rotating -Z (glTF camera forward) down by angle about +X."""
     a = math.radians(-angle_deg) / 2.0
@@ -243,6 +255,38 @@ def main():
         halves.append(("light half %d" % k, q[0], q[1], m))
     write("plane_emissive_halves.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))] + halves, cam))
 
+    # plane_emissive.gltf's geometry through other accessor forms: sparse accessors (the plane's
+    # positions: a base with one wrong corner, corrected by a sparse element; the light's: no
+    # bufferView, i.e. zeros, and all four corners sparse) and KHR_mesh_quantization (positions
+    # as shorts in millimetres, the nodes scaled by 1/1000)
+    def sparse(d):
+        wrong = [list(v) for v in plane[0]]
+        wrong[2] = [9.0, 9.0, 9.0]
+        d["accessors"][0]["bufferView"] = add_view(d, struct.pack("<12f", *[c for v in wrong for c in v]))
+        d["accessors"][0]["sparse"] = {"count": 1, "indices": {"bufferView": add_view(d, struct.pack("<H", 2)),
+                                                               "componentType": 5123},
+                                       "values": {"bufferView": add_view(d, struct.pack("<3f", *plane[0][2]))}}
+        del d["accessors"][2]["bufferView"]
+        d["accessors"][2]["sparse"] = {"count": 4, "indices": {"bufferView": add_view(d, bytes([3, 1, 0, 2])),
+                                                               "componentType": 5121},
+                                       "values": {"bufferView": add_view(d, struct.pack(
+                                           "<12f", *[c for k in (3, 1, 0, 2) for c in light[0][k]]))}}
+    write("plane_sparse.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                    ("light", light[0], light[1], emitter(10.0))], cam, sparse))
+
+    def quantized(d):
+        d["extensionsUsed"] = ["KHR_mesh_quantization"]
+        d["extensionsRequired"] = ["KHR_mesh_quantization"]
+        for acc, pos in ((0, plane[0]), (2, light[0])):
+            mm = [int(round(c * 1000)) for v in pos for c in v]
+            d["accessors"][acc] = {"bufferView": add_view(d, struct.pack("<%dh" % len(mm), *mm)), "componentType": 5122,
+                                   "count": len(pos), "type": "VEC3", "min": [min(mm[i::3]) for i in range(3)],
+                                   "max": [max(mm[i::3]) for i in range(3)]}
+        for node in d["nodes"][:2]:
+            node["scale"] = [0.001, 0.001, 0.001]
+    write("plane_quantized.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                       ("light", light[0], light[1], emitter(10.0))], cam, quantized))
+
     # a KHR_lights_punctual point light next to the rectangle light: ignored, with a warning
     def punctual(d):
         d["extensionsUsed"] = ["KHR_lights_punctual"]
@@ -271,6 +315,11 @@ def main():
     d = doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5]))], cam)
     d["buffers"][0]["uri"] = "missing.bin"
     write("missing_buffer.gltf", d)
+    d = doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5]))], cam)
+    d["accessors"][0]["sparse"] = {"count": 1, "indices": {"bufferView": add_view(d, struct.pack("<H", 7)),
+                                                           "componentType": 5123},
+                                   "values": {"bufferView": add_view(d, struct.pack("<3f", 0.0, 0.0, 0.0))}}
+    write("bad_sparse.gltf", d)  # sparse index 7 of a 4-element accessor
     with open(os.path.join(DATA, "malformed.gltf"), "w") as f:
         f.write('{"asset": {"version": "2.0"}, "meshes": [ {"primitives": [}\n')
 

@@ -100,6 +100,13 @@ rsr_pair_test(emissive_texture.halves_are_not_one_texel "${_rsr_data}/plane_emis
               "${_rsr_data}/plane_emissive_texture.gltf" agree "${_tex};--seed;5" "${_tex};--seed;6"
               PASS_REGULAR_EXPRESSION "images differ \\(agree\\)")
 
+# --- accessors in other forms: sparse (over a base and over zeros) and KHR_mesh_quantization's
+#     integer positions give plane_emissive.gltf's scene exactly
+rsr_pair_test(accessors.sparse "${_rsr_data}/plane_sparse.gltf" "${_rsr_data}/plane_emissive.gltf" close
+              "${_exact}" "${_exact}")
+rsr_pair_test(accessors.quantized "${_rsr_data}/plane_quantized.gltf" "${_rsr_data}/plane_emissive.gltf" close
+              "${_exact}" "${_exact}")
+
 add_test(NAME render.punctual_lights_warn
          COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png
                  --width 8 --height 8 --spp 1)
@@ -134,6 +141,7 @@ rsr_fail_test(malformed_gltf "not a valid glTF.*parse error" "${_rsr_data}/malfo
 rsr_fail_test(missing_buffer "missing.bin" "${_rsr_data}/missing_buffer.gltf")
 rsr_fail_test(accessor_out_of_range "accessor #0.*elements need" "${_rsr_data}/bad_accessor.gltf")
 rsr_fail_test(nan_vertices "NaN or infinite position" "${_rsr_data}/nan_vertices.gltf")
+rsr_fail_test(sparse_index_out_of_range "accessor #0.*sparse index 7 out of range" "${_rsr_data}/bad_sparse.gltf")
 rsr_fail_test(zero_area_emitter "'flat light'.*zero area" "${_rsr_data}/zero_area_emitter.gltf")
 rsr_fail_test(nonplanar_emitter "'bent light'.*not coplanar" "${_rsr_data}/nonplanar_emitter.gltf")
 rsr_fail_test(unwritable_output "cannot write there" NO_OUTPUT "${_rsr_data}/plane_emissive.gltf" -o
