@@ -219,7 +219,8 @@ int main(int argc, char** argv) {
            << "  \"camera_used\": {\"position\": " << vec_json(st.used_camera.position)
            << ", \"forward\": " << vec_json(st.used_camera.forward) << ", \"up\": " << vec_json(st.used_camera.up)
            << ", \"right\": " << vec_json(st.used_camera.right) << ", \"yfov\": " << st.used_camera.yfov
-           << ", \"aspect\": " << st.aspect << "},\n"
+           << ", \"aspect\": " << st.aspect << ", \"xmag\": " << st.used_camera.xmag << ", \"ymag\": " << st.used_camera.ymag
+           << "},\n"
            << "  \"threads\": " << st.threads << ",\n"
            << "  \"triangles\": " << s.triangles.size() << ",\n"
            << "  \"rect_lights\": " << s.lights.size() << ",\n"

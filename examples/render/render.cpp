@@ -293,10 +293,18 @@ struct integrator_base {
         }
     }
 
-    v3 camera_dir(int x, int y, v2 j) const {
-        const float sx = (2.f * (float(x) + j.x) / float(opt.width) - 1.f) * tan_x;
-        const float sy = (1.f - 2.f * (float(y) + j.y) / float(opt.height)) * tan_y;
-        return rectsample::normalize(cam.forward + cam.right * sx + cam.up * sy);
+    /// The camera ray through image position (x + j.x, y + j.y): from the eye (perspective) or
+    /// from the view plane along the view direction (orthographic: half extents xmag, ymag).
+    void camera_ray(int x, int y, v2 j, v3& org, v3& dir) const {
+        const float sx = 2.f * (float(x) + j.x) / float(opt.width) - 1.f;
+        const float sy = 1.f - 2.f * (float(y) + j.y) / float(opt.height);
+        if (cam.orthographic()) {
+            org = cam.position + cam.right * (sx * cam.xmag) + cam.up * (sy * cam.ymag);
+            dir = cam.forward;
+        } else {
+            org = cam.position;
+            dir = rectsample::normalize(cam.forward + cam.right * (sx * tan_x) + cam.up * (sy * tan_y));
+        }
     }
 };
 
@@ -488,11 +496,12 @@ image run(const scene& s, const render_options& opt, const embree_scene& es, con
                         pcg32 cam_rng(opt.seed, pix, 1), light_rng(opt.seed, pix, 2);
                         double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
                         for (int k = 0; k < opt.spp; ++k) {
-                            const v3 dir = in.camera_dir(x, y, cam_rng.uniform2());
+                            v3 org, dir;
+                            in.camera_ray(x, y, cam_rng.uniform2(), org, dir);
                             ++st.camera_rays;
                             hit_info h;
                             v3 L{0.f, 0.f, 0.f};
-                            if (in.intersect(cam.position, dir, std::numeric_limits<float>::infinity(), h, st)) {
+                            if (in.intersect(org, dir, std::numeric_limits<float>::infinity(), h, st)) {
                                 ++st.shading_points;
                                 L = in.emitted(h) + in.direct(h, light_rng, sc, st);
                             }

@@ -898,8 +898,8 @@ struct loader {
         if (static_cast<size_t>(node.camera) >= m.cameras.size())
             throw scene_error(node_label(node, ni) + ": camera index out of range");
         const tinygltf::Camera& c = m.cameras[static_cast<size_t>(node.camera)];
-        if (c.type != "perspective") {
-            s.warnings.push_back(node_label(node, ni) + ": camera '" + c.name + "' is not perspective, ignored");
+        if (c.type != "perspective" && c.type != "orthographic") {
+            s.warnings.push_back(node_label(node, ni) + ": camera '" + c.name + "' of type '" + c.type + "' ignored");
             return;
         }
         camera cam;
@@ -909,11 +909,19 @@ struct loader {
         v3 up = xform_vector(world, {0.f, 1.f, 0.f});
         cam.right = rectsample::normalize(rectsample::cross(cam.forward, up));
         cam.up = rectsample::cross(cam.right, cam.forward);
-        cam.yfov = static_cast<float>(c.perspective.yfov);
-        cam.aspect = static_cast<float>(c.perspective.aspectRatio);
-        if (!(cam.yfov > 0.f && cam.yfov < 3.14f) || !finite3(cam.position) || !finite3(cam.forward) ||
-            !finite3(cam.right))
-            throw scene_error(node_label(node, ni) + ": invalid camera (yfov or transform)");
+        if (!finite3(cam.position) || !finite3(cam.forward) || !finite3(cam.right))
+            throw scene_error(node_label(node, ni) + ": invalid camera transform");
+        if (c.type == "orthographic") {  // glTF: xmag, ymag are the half extents of the view (not zero)
+            cam.xmag = std::abs(static_cast<float>(c.orthographic.xmag));
+            cam.ymag = std::abs(static_cast<float>(c.orthographic.ymag));
+            if (!(cam.xmag > 0.f && cam.ymag > 0.f && std::isfinite(cam.xmag) && std::isfinite(cam.ymag)))
+                throw scene_error(node_label(node, ni) + ": invalid orthographic camera (xmag, ymag)");
+            cam.aspect = cam.xmag / cam.ymag;
+        } else {
+            cam.yfov = static_cast<float>(c.perspective.yfov);
+            cam.aspect = static_cast<float>(c.perspective.aspectRatio);
+            if (!(cam.yfov > 0.f && cam.yfov < 3.14f)) throw scene_error(node_label(node, ni) + ": invalid camera (yfov)");
+        }
         s.cameras.push_back(cam);
     }
 

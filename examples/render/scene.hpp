@@ -82,8 +82,10 @@ struct camera {
     std::string name;
     v3 position{0.f, 0.f, 0.f};
     v3 right{1.f, 0.f, 0.f}, up{0.f, 1.f, 0.f}, forward{0.f, 0.f, -1.f};  ///< orthonormal
-    float yfov = 0.6911f;       ///< vertical field of view [rad]
+    float yfov = 0.6911f;       ///< vertical field of view [rad] (perspective)
     float aspect = 0.f;         ///< 0: from the image size
+    float xmag = 0.f, ymag = 0.f;  ///< orthographic: half width and half height of the view (0: perspective)
+    bool orthographic() const { return ymag > 0.f; }
 };
 
 struct scene {

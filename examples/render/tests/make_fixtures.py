@@ -287,6 +287,15 @@ def main():
     write("plane_quantized.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
                                        ("light", light[0], light[1], emitter(10.0))], cam, quantized))
 
+    # plane_emissive.gltf seen through an orthographic camera (half extents 2.4 x 1.8, tilted 50
+    # degrees down), for the camera convention (tests/, and against Mitsuba 3)
+    def ortho(d):
+        d["cameras"] = [{"type": "orthographic", "orthographic": {"xmag": 2.4, "ymag": 1.8, "znear": 0.01, "zfar": 100.0}}]
+        d["nodes"][-1]["translation"] = [0.0, 3.0, 2.5]
+        d["nodes"][-1]["rotation"] = look_down(50.0)
+    write("plane_emissive_ortho.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                           ("light", light[0], light[1], emitter(10.0))], cam, ortho))
+
     # a KHR_lights_punctual point light next to the rectangle light: ignored, with a warning
     def punctual(d):
         d["extensionsUsed"] = ["KHR_lights_punctual"]

@@ -107,6 +107,14 @@ rsr_pair_test(accessors.sparse "${_rsr_data}/plane_sparse.gltf" "${_rsr_data}/pl
 rsr_pair_test(accessors.quantized "${_rsr_data}/plane_quantized.gltf" "${_rsr_data}/plane_emissive.gltf" close
               "${_exact}" "${_exact}")
 
+# --- an orthographic glTF camera (half extents xmag, ymag): used, not ignored, and the plane under it
+#     against exact-unoccluded (its convention against Mitsuba 3: integrations/mitsuba3's reference suite)
+rsr_compare_test(analytic.orthographic.sr "${_rsr_data}/plane_emissive_ortho.gltf" reference "${_px};--method;sr" "${_px};${_ref}")
+add_test(NAME render.camera.orthographic_used
+         COMMAND rectsample-render "${_rsr_data}/plane_emissive_ortho.gltf" -o "${_rsr_dir}/ortho.exr" --no-png
+                 --width 8 --height 6 --spp 1)
+set_tests_properties(render.camera.orthographic_used PROPERTIES LABELS render FAIL_REGULAR_EXPRESSION "warning")
+
 add_test(NAME render.punctual_lights_warn
          COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png
                  --width 8 --height 8 --spp 1)

@@ -12,7 +12,7 @@ are compared block by block.
   mitsuba_reference.py SCENE -o REF.exr [--width W --height H --spp N] [--camera-json SIDECAR]
                        [--compare OURS.exr [--compare-err OURS_err.exr]] [--block 8]
 
-The camera is the scene's first perspective camera, or (for scenes without one) the one the
+The camera is the scene's first perspective or orthographic camera, or (for scenes without one) the one the
 renderer used, read from its JSON sidecar (`camera_used`). Base colour textures are
 translated when their factor is 1 and they have no transform; varying vertex colours,
 emissive textures, KHR_texture_transform and EXT_lights_area are not translated (the script refuses
@@ -221,12 +221,16 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
     to_world[:3, 2] = cam["forward"]
     to_world[:3, 3] = cam["position"]
     import mitsuba as mi
-    d["sensor"] = {"type": "perspective", "fov_axis": "y", "fov": math.degrees(cam["yfov"]),
+    d["sensor"] = {"type": "perspective", "fov_axis": "y", "fov": math.degrees(cam.get("yfov", 0.69)),
                    "near_clip": 1e-4 * max(sizes), "far_clip": 1e4 * max(sizes),
-                   "to_world": mi.ScalarTransform4f(to_world.tolist()),
                    "film": {"type": "hdrfilm", "width": width, "height": height, "rfilter": {"type": "box"},
                             "pixel_format": "rgb"},
                    "sampler": {"type": "independent", "sample_count": spp}}
+    if cam.get("ymag", 0) > 0:  # orthographic: Mitsuba's view is [-1, 1] x [-1/aspect, 1/aspect] before to_world
+        d["sensor"] = dict(d["sensor"], type="orthographic", near_clip=1e-6 * max(sizes))
+        del d["sensor"]["fov_axis"], d["sensor"]["fov"]
+        to_world = to_world @ np.diag([cam["xmag"], cam["ymag"] * width / height, 1.0, 1.0])
+    d["sensor"]["to_world"] = mi.ScalarTransform4f(to_world.tolist())
     return d
 
 
@@ -234,17 +238,19 @@ def scene_camera(doc, width, height):
     for node, world in walk(doc):
         if "camera" in node:
             c = doc["cameras"][node["camera"]]
-            if c.get("type") != "perspective":
+            if c.get("type") not in ("perspective", "orthographic"):
                 continue
-            p = c["perspective"]
             r = world[:3, :3]
             right, up, fwd = r @ [1, 0, 0], r @ [0, 1, 0], -(r @ [0, 0, 1])
             n = lambda v: (v / np.linalg.norm(v)).tolist()
+            frame = {"position": world[:3, 3].tolist(), "right": n(right), "up": n(up), "forward": n(fwd)}
+            if c["type"] == "orthographic":  # half extents xmag, ymag (the image is stretched to them)
+                return dict(frame, xmag=abs(c["orthographic"]["xmag"]), ymag=abs(c["orthographic"]["ymag"]))
+            p = c["perspective"]
             aspect = p.get("aspectRatio", width / height)
             if abs(aspect - width / height) > 1e-3:
                 raise SystemExit("mitsuba_reference: the camera's aspectRatio differs from the image's")
-            return {"position": world[:3, 3].tolist(), "right": n(right), "up": n(up), "forward": n(fwd),
-                    "yfov": p["yfov"]}
+            return dict(frame, yfov=p["yfov"])
     return None
 
 
@@ -293,7 +299,7 @@ def main():
         if not a.camera_json:
             raise SystemExit("mitsuba_reference: the scene has no camera: pass --camera-json SIDECAR")
         cam = json.load(open(a.camera_json))["camera_used"]
-        if abs(cam["aspect"] - a.width / a.height) > 1e-3:
+        if cam.get("ymag", 0) <= 0 and abs(cam["aspect"] - a.width / a.height) > 1e-3:
             raise SystemExit("mitsuba_reference: the sidecar's aspect differs from the image's")
     with tempfile.TemporaryDirectory() as tmp:
         try:  # out-of-range accessors, NaN vertices (Mitsuba refuses the mesh), ...

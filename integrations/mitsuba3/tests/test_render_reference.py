@@ -19,9 +19,12 @@ BEVY = SHARED / "cornell_box_bevy" / "CornellBox.glb"
 # five emissive cubes of one primitive each, light-sampled as 30 rectangle lights (planar pieces);
 # its camera's aspect ratio is 2
 EMISSIVE = SHARED / "EmissiveStrengthTest" / "glTF-Binary" / "EmissiveStrengthTest.glb"
-SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf"]
+# an orthographic glTF camera (xmag 2.4, ymag 1.8)
+ORTHO = ROOT / "examples" / "render" / "tests" / "data" / "plane_emissive_ortho.gltf"
+SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf",
+          ORTHO]
 SCENES += [s for s in (BEVY, EMISSIVE) if s.exists()]
-SIZE = {EMISSIVE.name: ("96", "48")}
+SIZE = {EMISSIVE.name: ("96", "48"), ORTHO.name: ("64", "48")}
 
 
 @pytest.mark.skipif(not (RENDER and os.path.exists(RENDER)), reason="no rectsample-render (RECTSAMPLE_RENDER)")
