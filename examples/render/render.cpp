@@ -22,6 +22,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -77,6 +78,28 @@ struct pcg32 {
     }
 };
 
+/// Embree hit filter for glTF alphaMode MASK / BLEND: a hit on a transparent point is rejected
+/// (the ray goes on). BLEND's coverage is decided by a hash of the ray and the triangle, so the
+/// same ray always sees the same surface (deterministic for any thread count).
+void alpha_filter(const RTCFilterFunctionNArguments* args) {
+    const scene& s = *static_cast<const scene*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+        std::uint64_t hsh = prim;
+        for (float c : {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                        RTCRayN_org_z(args->ray, args->N, i), RTCRayN_dir_x(args->ray, args->N, i),
+                        RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)}) {
+            std::uint32_t b;
+            std::memcpy(&b, &c, sizeof b);
+            hsh = pcg32::mix(hsh ^ b);
+        }
+        const float xi = static_cast<float>(hsh >> 40) * 0x1p-24f;
+        if (!s.stops(s.triangles[prim], RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i), xi))
+            args->valid[i] = 0;
+    }
+}
+
 // ---------------------------------------------------------------------------
 struct embree_scene {
     RTCDevice device = nullptr;
@@ -102,6 +125,11 @@ struct embree_scene {
         }
         for (size_t i = 0; i < s.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) ib[3 * i + static_cast<size_t>(k)] = s.triangles[i].v[k];
+        if (s.has_alpha) {  // (only then: opaque scenes pay nothing per hit)
+            rtcSetGeometryUserData(g, const_cast<scene*>(&s));
+            rtcSetGeometryIntersectFilterFunction(g, alpha_filter);
+            rtcSetGeometryOccludedFilterFunction(g, alpha_filter);
+        }
         rtcCommitGeometry(g);
         rtcAttachGeometry(rtc, g);
         rtcReleaseGeometry(g);
@@ -230,12 +258,9 @@ struct integrator_base {
         h.mat = &s.materials[static_cast<size_t>(tri.material)];
         // glTF base colour: factor x texture x COLOR_0
         h.albedo = mul(h.mat->base_color, s.colors[tri.v[0]] * w + s.colors[tri.v[1]] * u + s.colors[tri.v[2]] * v);
-        if (h.mat->base_texture >= 0) {
-            const auto& uvs = h.mat->base_texcoord == 1 ? s.uv1 : s.uv0;
-            const v2 ta = uvs[tri.v[0]], tb = uvs[tri.v[1]], tc = uvs[tri.v[2]];
-            const v2 uv{ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
-            h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(uv, h.mat->base_sampler));
-        }
+        if (h.mat->base_texture >= 0)
+            h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(
+                                         s.texcoord(tri, h.mat->base_texcoord, u, v), h.mat->base_sampler));
         return true;
     }
 

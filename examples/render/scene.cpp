@@ -290,7 +290,7 @@ std::vector<v2> read_vec2(const tinygltf::Model& m, int index, const std::string
 }
 
 /// COLOR_0: VEC3 or VEC4 (alpha ignored), float or normalized unsigned byte / short; linear RGB.
-std::vector<v3> read_color(const tinygltf::Model& m, int index, const std::string& what) {
+std::vector<v3> read_color(const tinygltf::Model& m, int index, const std::string& what, std::vector<float>& alpha) {
     const accessor_view v = view_accessor(m, index, what);
     const bool type_ok = v.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT ||
                          (v.normalized && (v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
@@ -304,6 +304,12 @@ std::vector<v3> read_color(const tinygltf::Model& m, int index, const std::strin
         if (!finite3(c)) throw scene_error(what + ": colour " + std::to_string(i) + " is not finite");
         out[i] = vmax3(vmin3(c, {1.f, 1.f, 1.f}), {0.f, 0.f, 0.f});
     }
+    alpha.assign(v.count, 1.f);
+    if (v.components == 4)
+        for (size_t i = 0; i < v.count; ++i) {
+            const float a = static_cast<float>(read_component(v, i, 3));
+            alpha[i] = std::isfinite(a) ? std::max(0.f, std::min(1.f, a)) : 1.f;
+        }
     return out;
 }
 
@@ -358,6 +364,20 @@ texture decode_texture(const tinygltf::Image& img, const std::string& what) {
             }
             t.rgb[i * 3 + c] = v;
         }
+    if (img.component == 2 || img.component == 4) {  // alpha is linear
+        t.alpha.resize(n);
+        const size_t ch = static_cast<size_t>(img.component) - 1;
+        for (size_t i = 0; i < n; ++i) {
+            const size_t off = (i * static_cast<size_t>(img.component) + ch) * bpc;
+            if (bpc == 1) {
+                t.alpha[i] = static_cast<float>(img.image[off]) / 255.f;
+            } else {
+                std::uint16_t x;
+                std::memcpy(&x, &img.image[off], 2);
+                t.alpha[i] = static_cast<float>(x) / 65535.f;
+            }
+        }
+    }
     return t;
 }
 
@@ -442,6 +462,13 @@ struct loader {
             const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
             if (bc.size() >= 3) mat.base_color = {float(bc[0]), float(bc[1]), float(bc[2])};
             mat.base_color = vmax3(vmin3(mat.base_color, {1.f, 1.f, 1.f}), {0.f, 0.f, 0.f});
+            if (bc.size() >= 4) mat.alpha_factor = std::max(0.f, std::min(1.f, float(bc[3])));
+            if (!std::isfinite(mat.alpha_factor)) throw scene_error("material '" + mat.name + "': baseColorFactor alpha is not finite");
+            if (gm.alphaMode == "MASK") mat.alpha = material::alpha_mode::mask;
+            else if (gm.alphaMode == "BLEND") mat.alpha = material::alpha_mode::blend;
+            mat.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
+            if (!std::isfinite(mat.alpha_cutoff)) throw scene_error("material '" + mat.name + "': alphaCutoff is not finite");
+            s.has_alpha = s.has_alpha || mat.alpha != material::alpha_mode::opaque;
             const tinygltf::TextureInfo& bt = gm.pbrMetallicRoughness.baseColorTexture;
             mat.base_texture = texture_for(bt.index, "material '" + mat.name + "'");
             mat.base_texcoord = bt.texCoord;
@@ -485,6 +512,7 @@ struct loader {
             s.uv0.push_back({0.f, 0.f});
             s.uv1.push_back({0.f, 0.f});
             s.colors.push_back({1.f, 1.f, 1.f});
+            s.alphas.push_back(1.f);
         }
         const auto mi = static_cast<std::int32_t>(s.materials.size() - 1);
         s.triangles.push_back({{base, base + 1, base + 2}, mi, light_index});
@@ -776,8 +804,9 @@ struct loader {
                 if (uv[k].size() != pos.size()) throw scene_error(label + ": TEXCOORD count differs from POSITION count");
             }
         std::vector<v3> col;
+        std::vector<float> col_alpha;
         if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
-            col = read_color(m, it->second, label + " COLOR_0");
+            col = read_color(m, it->second, label + " COLOR_0", col_alpha);
             if (col.size() != pos.size()) throw scene_error(label + ": COLOR_0 count differs from POSITION count");
         }
         std::vector<std::uint32_t> idx;
@@ -814,6 +843,7 @@ struct loader {
             s.uv0.push_back(uv[0].empty() ? v2{0.f, 0.f} : uv[0][i]);
             s.uv1.push_back(uv[1].empty() ? v2{0.f, 0.f} : uv[1][i]);
             s.colors.push_back(col.empty() ? v3{1.f, 1.f, 1.f} : col[i]);
+            s.alphas.push_back(col_alpha.empty() ? 1.f : col_alpha[i]);
         }
         const size_t first = s.triangles.size();
         auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -976,14 +1006,18 @@ float reduce_coord(float t, texture_sampler::wrap w) {
 }
 }  // namespace
 
+v2 scene::texcoord(const triangle& t, int set, float u, float v) const {
+    const auto& uvs = set == 1 ? uv1 : uv0;
+    const v2 ta = uvs[t.v[0]], tb = uvs[t.v[1]], tc = uvs[t.v[2]];
+    const float w = 1.f - u - v;
+    return {ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
+}
+
 v3 scene::emission_at(const triangle& t, float u, float v) const {
     const material& mat = materials[static_cast<size_t>(t.material)];
     if (mat.emissive_texture < 0) return mat.emission;
-    const auto& uvs = mat.emissive_texcoord == 1 ? uv1 : uv0;
-    const v2 ta = uvs[t.v[0]], tb = uvs[t.v[1]], tc = uvs[t.v[2]];
-    const float w = 1.f - u - v;
-    const v2 uv{ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
-    return mul(mat.emission, textures[static_cast<size_t>(mat.emissive_texture)].lookup(uv, mat.emissive_sampler));
+    return mul(mat.emission, textures[static_cast<size_t>(mat.emissive_texture)].lookup(
+                                 texcoord(t, mat.emissive_texcoord, u, v), mat.emissive_sampler));
 }
 
 v3 scene::light_radiance_at(const rect_light& L, const v3& point) const {
@@ -1018,21 +1052,43 @@ v3 scene::light_radiance_at(const rect_light& L, const v3& point) const {
     return at ? emission_at(*at, bu, bv) : L.radiance;
 }
 
-v3 texture::lookup(v2 uv, const texture_sampler& smp) const {
-    if (width <= 0 || height <= 0) return {1.f, 1.f, 1.f};
+/// The sampler's wrap and filter over texel values fetch(k) (k: texel index), `one` where the
+/// lookup has no texels or a non-finite uv.
+template <class V, class Fetch>
+V filtered(const texture& t, v2 uv, const texture_sampler& smp, V one, Fetch fetch) {
+    if (t.width <= 0 || t.height <= 0) return one;
     uv = smp.transform(uv);
-    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return {1.f, 1.f, 1.f};
-    const float x = reduce_coord(uv.x, smp.wrap_s) * float(width), y = reduce_coord(uv.y, smp.wrap_t) * float(height);
-    const long w = width, h = height;
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return one;
+    const float x = reduce_coord(uv.x, smp.wrap_s) * float(t.width), y = reduce_coord(uv.y, smp.wrap_t) * float(t.height);
+    const long w = t.width, h = t.height;
     auto at = [&](long i, long j) {
-        const size_t k = (wrap_texel(j, h, smp.wrap_t) * static_cast<size_t>(width) + wrap_texel(i, w, smp.wrap_s)) * 3;
-        return v3{rgb[k], rgb[k + 1], rgb[k + 2]};
+        return fetch(wrap_texel(j, h, smp.wrap_t) * static_cast<size_t>(t.width) + wrap_texel(i, w, smp.wrap_s));
     };
     if (smp.nearest) return at(static_cast<long>(std::floor(x)), static_cast<long>(std::floor(y)));
     const float fx = std::floor(x - 0.5f), fy = std::floor(y - 0.5f);
     const float tx = x - 0.5f - fx, ty = y - 0.5f - fy;
     const long ix = static_cast<long>(fx), iy = static_cast<long>(fy);
     return (at(ix, iy) * (1 - tx) + at(ix + 1, iy) * tx) * (1 - ty) + (at(ix, iy + 1) * (1 - tx) + at(ix + 1, iy + 1) * tx) * ty;
+}
+
+v3 texture::lookup(v2 uv, const texture_sampler& smp) const {
+    return filtered(*this, uv, smp, v3{1.f, 1.f, 1.f}, [&](size_t k) { return v3{rgb[3 * k], rgb[3 * k + 1], rgb[3 * k + 2]}; });
+}
+
+float texture::alpha_lookup(v2 uv, const texture_sampler& smp) const {
+    if (alpha.empty()) return 1.f;
+    return filtered(*this, uv, smp, 1.f, [&](size_t k) { return alpha[k]; });
+}
+
+bool scene::stops(const triangle& t, float u, float v, float xi) const {
+    const material& mat = materials[static_cast<size_t>(t.material)];
+    if (mat.alpha == material::alpha_mode::opaque) return true;
+    const float w = 1.f - u - v;
+    float a = mat.alpha_factor * (alphas[t.v[0]] * w + alphas[t.v[1]] * u + alphas[t.v[2]] * v);
+    if (mat.base_texture >= 0)
+        a *= textures[static_cast<size_t>(mat.base_texture)].alpha_lookup(texcoord(t, mat.base_texcoord, u, v),
+                                                                           mat.base_sampler);
+    return mat.alpha == material::alpha_mode::mask ? a >= mat.alpha_cutoff : xi < a;
 }
 
 scene load_gltf(const std::string& path, const load_options& opt) {

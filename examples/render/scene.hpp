@@ -37,8 +37,10 @@ struct texture_sampler {
 /// Linear RGB texture (texel centres at (i + 1/2) / width), looked up through a sampler.
 struct texture {
     int width = 0, height = 0;
-    std::vector<float> rgb;  ///< linear, 3 floats per texel, row 0 at v = 0
+    std::vector<float> rgb;    ///< linear, 3 floats per texel, row 0 at v = 0
+    std::vector<float> alpha;  ///< 1 float per texel when the image has an alpha channel, else empty
     v3 lookup(v2 uv, const texture_sampler& smp = {}) const;
+    float alpha_lookup(v2 uv, const texture_sampler& smp = {}) const;  ///< 1 without an alpha channel
 };
 
 /// glTF pbrMetallicRoughness reduced to what the renderer shades: a Lambertian
@@ -50,6 +52,11 @@ struct material {
     int base_texture = -1;  ///< index into scene::textures
     int base_texcoord = 0;  ///< TEXCOORD_n set of the base colour texture
     texture_sampler base_sampler;
+    /// glTF alphaMode: opaque; mask (a hit counts where alpha >= cutoff); blend (as coverage: a
+    /// hit counts with probability alpha). alpha = baseColorFactor.a x texture alpha x COLOR_0.a.
+    enum class alpha_mode { opaque, mask, blend };
+    alpha_mode alpha = alpha_mode::opaque;
+    float alpha_factor = 1.f, alpha_cutoff = 0.5f;
     v3 emission{0.f, 0.f, 0.f};
     int emissive_texture = -1;  ///< index into scene::textures (emission is then emission x texel)
     int emissive_texcoord = 0;
@@ -95,6 +102,7 @@ struct scene {
     std::vector<v3> normals;      ///< per vertex, may be empty per vertex range (then (0,0,0))
     std::vector<v2> uv0, uv1;     ///< per vertex, (0,0) where absent
     std::vector<v3> colors;       ///< per vertex COLOR_0 (linear RGB), (1,1,1) where absent
+    std::vector<float> alphas;    ///< per vertex COLOR_0 alpha, 1 where absent
     std::vector<triangle> triangles;
     std::vector<material> materials;
     std::vector<texture> textures;
@@ -104,6 +112,12 @@ struct scene {
     std::vector<std::string> warnings;
     int emitters_not_rectangles = 0;  ///< emissive primitives seen only directly (and via --mis)
 
+    /// Whether a ray hitting triangle t at barycentric (u, v) stops there (glTF alphaMode; `xi` in
+    /// [0,1) decides blend's coverage); true for opaque materials.
+    bool stops(const triangle& t, float u, float v, float xi) const;
+    bool has_alpha = false;  ///< some material is not opaque (the ray queries then test each hit)
+    /// Texture coordinates (set 0 or 1) of triangle t at barycentric (u, v).
+    v2 texcoord(const triangle& t, int set, float u, float v) const;
     /// Emitted radiance of triangle t's material at barycentric (u, v) (weights of corners 1, 2).
     v3 emission_at(const triangle& t, float u, float v) const;
     /// Radiance of a textured light at a point on it (in the triangle nearest to containing it).

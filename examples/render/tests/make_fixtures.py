@@ -132,12 +132,13 @@ def look_down(angle_deg):
 
 
 def png_rgb(width, height, texels):
-    """A minimal 8-bit RGB PNG (no filtering), as a data URI."""
+    """A minimal 8-bit RGB (or RGBA, for 4-tuples) PNG (no filtering), as a data URI."""
     raw = b"".join(b"\x00" + bytes(c for t in texels[r * width:(r + 1) * width] for c in t) for r in range(height))
 
     def chunk(kind, data):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
-    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+    colour_type = 6 if len(texels[0]) == 4 else 2
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0)) +
            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
     return "data:image/png;base64," + base64.b64encode(png).decode()
 
@@ -295,6 +296,34 @@ def main():
         d["nodes"][-1]["rotation"] = look_down(50.0)
     write("plane_emissive_ortho.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
                                            ("light", light[0], light[1], emitter(10.0))], cam, ortho))
+
+    # glTF alphaMode: a screen between the light and the plane, its left half cut out by a 2x1 RGBA
+    # texture (alpha 0 | 255, NEAREST) under MASK, against the screen's right half alone; BLEND
+    # with a factor alpha of 0 (no screen) and of 1 (an opaque screen); and 0.5 (coverage)
+    screen = quad(0.6, -3.0, 3.0, -3.0, 3.0, down=False)
+    right = quad(0.6, 0.0, 3.0, -3.0, 3.0, down=False)
+    lamp_plane = [("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])), ("light", light[0], light[1], emitter(10.0))]
+
+    def screen_mat(mode, alpha):
+        m = diffuse([0.9, 0.6, 0.3])
+        m["pbrMetallicRoughness"]["baseColorFactor"][3] = alpha
+        m["alphaMode"] = mode
+        return m
+
+    def cutout(d):
+        d["images"] = [{"uri": png_rgb(2, 1, [(200, 120, 40, 0), (30, 160, 220, 255)])}]
+        d["samplers"] = [{"magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071}]
+        d["textures"] = [{"source": 0, "sampler": 0}]
+        d["materials"][2]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": 0}
+        d["materials"][2]["pbrMetallicRoughness"]["baseColorFactor"] = [1.0, 1.0, 1.0, 1.0]
+    write("plane_alpha_mask.gltf", doc(lamp_plane + [("screen", screen[0], screen[1], screen_mat("MASK", 1.0),
+                                                      {"TEXCOORD_0": uvs})], cam, cutout))
+    write("plane_alpha_half.gltf", doc(lamp_plane + [("screen half", right[0], right[1],
+                                                      diffuse([srgb_to_linear(c / 255.0) for c in (30, 160, 220)]))], cam))
+    for name, alpha in (("0", 0.0), ("1", 1.0), ("05", 0.5)):
+        write("plane_alpha_blend%s.gltf" % name, doc(lamp_plane + [("screen", screen[0], screen[1],
+                                                                    screen_mat("BLEND", alpha))], cam))
+    write("plane_alpha_opaque.gltf", doc(lamp_plane + [("screen", screen[0], screen[1], screen_mat("OPAQUE", 1.0))], cam))
 
     # a KHR_lights_punctual point light next to the rectangle light: ignored, with a warning
     def punctual(d):

@@ -115,6 +115,22 @@ add_test(NAME render.camera.orthographic_used
                  --width 8 --height 6 --spp 1)
 set_tests_properties(render.camera.orthographic_used PROPERTIES LABELS render FAIL_REGULAR_EXPRESSION "warning")
 
+# --- glTF alphaMode as coverage, for camera, shadow and BSDF rays: MASK through a texture's alpha
+#     cuts a screen in half (= the half screen alone; != the opaque screen), BLEND with alpha 0 is no
+#     screen and with alpha 1 the opaque one (bit-identical), BLEND's hashed coverage is the same
+#     for any thread count (Mitsuba 3 checks alpha 0.5: the reference suite)
+set(_alpha ${_tex};--seed;3)
+rsr_pair_test(alpha.mask_cutout "${_rsr_data}/plane_alpha_mask.gltf" "${_rsr_data}/plane_alpha_half.gltf" agree
+              "${_tex};--seed;5" "${_tex};--seed;6")
+rsr_pair_test(alpha.mask_is_not_opaque "${_rsr_data}/plane_alpha_mask.gltf" "${_rsr_data}/plane_alpha_opaque.gltf" agree
+              "${_tex};--seed;5" "${_tex};--seed;6" PASS_REGULAR_EXPRESSION "images differ \\(agree\\)")
+rsr_pair_test(alpha.blend0_is_no_screen "${_rsr_data}/plane_alpha_blend0.gltf" "${_rsr_data}/plane_emissive.gltf" same
+              "${_alpha}" "${_alpha}")
+rsr_pair_test(alpha.blend1_is_opaque "${_rsr_data}/plane_alpha_blend1.gltf" "${_rsr_data}/plane_alpha_opaque.gltf" same
+              "${_alpha}" "${_alpha}")
+rsr_pair_test(alpha.blend_threads "${_rsr_data}/plane_alpha_blend05.gltf" "${_rsr_data}/plane_alpha_blend05.gltf" same
+              "${_alpha};--threads;1" "${_alpha};--threads;2")
+
 add_test(NAME render.punctual_lights_warn
          COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png
                  --width 8 --height 8 --spp 1)

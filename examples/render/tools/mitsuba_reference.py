@@ -15,7 +15,8 @@ are compared block by block.
 The camera is the scene's first perspective or orthographic camera, or (for scenes without one) the one the
 renderer used, read from its JSON sidecar (`camera_used`). Base colour textures are
 translated when their factor is 1 and they have no transform; varying vertex colours,
-emissive textures, KHR_texture_transform and EXT_lights_area are not translated (the script refuses
+emissive textures, alpha from textures or vertex colours (a constant alphaMode MASK / BLEND
+factor is: Mitsuba's mask BSDF), KHR_texture_transform and EXT_lights_area are not translated (the script refuses
 scenes that use them rather than render something else). Run it with the Python that has
 Mitsuba 3 (integrations/mitsuba3/setup.sh installs one into build/mitsuba-venv).
 """
@@ -200,10 +201,24 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
             emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
             if max(emission) > 0 and "emissiveTexture" in m:
                 raise SystemExit("mitsuba_reference: emissive textures are not translated")
+            bsdf = {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": reflectance}}
+            mode = m.get("alphaMode", "OPAQUE")
+            if mode != "OPAQUE":  # glTF alpha as coverage: Mitsuba's mask (a constant alpha only)
+                if "baseColorTexture" in pbr or "COLOR_0" in prim["attributes"]:
+                    raise SystemExit("mitsuba_reference: alpha from textures or vertex colours is not translated")
+                alpha = min(max(pbr.get("baseColorFactor", [1, 1, 1, 1])[3], 0.0), 1.0)
+                if mode == "MASK":
+                    alpha = 1.0 if alpha >= m.get("alphaCutoff", 0.5) else 0.0
+                if alpha <= 0.0:
+                    continue
+                if alpha < 1.0:
+                    bsdf = {"type": "mask", "opacity": {"type": "rgb", "value": [alpha] * 3}, "bsdf": bsdf}
+                    # direct's shadow rays stop at any shape; volpath's pass masked surfaces with
+                    # their opacity (depth 2: still direct lighting only)
+                    d["integrator"] = {"type": "volpath", "max_depth": 2}
             ply = os.path.join(tmp, "m%d.ply" % count)
             write_ply(ply, pos, nrm, tris, uv)
-            shape = {"type": "ply", "filename": ply, "face_normals": nrm is None,
-                     "bsdf": {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": reflectance}}}
+            shape = {"type": "ply", "filename": ply, "face_normals": nrm is None, "bsdf": bsdf}
             if max(emission) > 0:
                 shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": emission}}
                 if m.get("doubleSided"):  # Mitsuba's area emitter is one-sided: a flipped copy behind

@@ -19,10 +19,12 @@ BEVY = SHARED / "cornell_box_bevy" / "CornellBox.glb"
 # five emissive cubes of one primitive each, light-sampled as 30 rectangle lights (planar pieces);
 # its camera's aspect ratio is 2
 EMISSIVE = SHARED / "EmissiveStrengthTest" / "glTF-Binary" / "EmissiveStrengthTest.glb"
-# an orthographic glTF camera (xmag 2.4, ymag 1.8)
-ORTHO = ROOT / "examples" / "render" / "tests" / "data" / "plane_emissive_ortho.gltf"
+# an orthographic glTF camera (xmag 2.4, ymag 1.8); a screen of alphaMode BLEND, alpha 0.5, between
+# the light and the plane (coverage for camera and shadow rays: Mitsuba's volpath through a mask)
+DATA = ROOT / "examples" / "render" / "tests" / "data"
+ORTHO = DATA / "plane_emissive_ortho.gltf"
 SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf",
-          ORTHO]
+          ORTHO, DATA / "plane_alpha_blend05.gltf"]
 SCENES += [s for s in (BEVY, EMISSIVE) if s.exists()]
 SIZE = {EMISSIVE.name: ("96", "48"), ORTHO.name: ("64", "48")}
 
