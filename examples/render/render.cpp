@@ -238,12 +238,12 @@ struct integrator_base {
         h.bu = u;
         h.bv = v;
         h.p = a * w + b * u + c * v;
-        v3 ng = rectsample::cross(b - a, c - a);
+        v3 ng = rectsample::cross(b - a, c - a);  // front (counter-clockwise) geometric normal
         const float lg = rectsample::length(ng);
         ng = lg > 0.f ? ng / lg : v3{0.f, 0.f, 1.f};
         h.front = rectsample::dot(ng, dir) < 0.f;
-        if (!h.front) ng = -ng;
-        h.ng = ng;
+        // shading normal on the front side (the normal map is applied there), then both normals
+        // turned towards the ray's origin
         const v3 na = s.normals[tri.v[0]], nb = s.normals[tri.v[1]], nc = s.normals[tri.v[2]];
         v3 ns = na * w + nb * u + nc * v;
         const float ls = rectsample::length(ns);
@@ -253,9 +253,11 @@ struct integrator_base {
         } else {
             ns = ng;
         }
-        h.ns = ns;
         h.tri = &tri;
         h.mat = &s.materials[static_cast<size_t>(tri.material)];
+        if (h.mat->normal_texture >= 0) ns = s.normal_mapped(tri, u, v, ns, ng);
+        h.ng = h.front ? ng : -ng;
+        h.ns = h.front ? ns : -ns;
         // glTF base colour: factor x texture x COLOR_0
         h.albedo = mul(h.mat->base_color, s.colors[tri.v[0]] * w + s.colors[tri.v[1]] * u + s.colors[tri.v[2]] * v);
         if (h.mat->base_texture >= 0)

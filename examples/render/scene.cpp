@@ -334,7 +334,9 @@ double number(const tinygltf::Value& v, const char* key, double fallback) {
 
 float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
-texture decode_texture(const tinygltf::Image& img, const std::string& what) {
+/// The image as a texture: colour channels from sRGB (base colour, emission) or as stored (srgb
+/// false: normal maps), alpha as stored.
+texture decode_texture(const tinygltf::Image& img, const std::string& what, bool srgb) {
     if (img.width <= 0 || img.height <= 0 || img.component < 1 || img.component > 4 ||
         (img.bits != 8 && img.bits != 16))
         throw scene_error(what + ": image could not be decoded (unsupported format)");
@@ -347,7 +349,8 @@ texture decode_texture(const tinygltf::Image& img, const std::string& what) {
     t.rgb.resize(n * 3);
     // decode through a 256-entry table for 8-bit images
     std::array<float, 256> lut{};
-    for (int i = 0; i < 256; ++i) lut[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.f);
+    auto transfer = [srgb](float x) { return srgb ? srgb_to_linear(x) : x; };
+    for (int i = 0; i < 256; ++i) lut[static_cast<size_t>(i)] = transfer(static_cast<float>(i) / 255.f);
     for (size_t i = 0; i < n; ++i)
         for (size_t c = 0; c < 3; ++c) {
             const size_t src = std::min(c, static_cast<size_t>(img.component) - 1);
@@ -360,7 +363,7 @@ texture decode_texture(const tinygltf::Image& img, const std::string& what) {
             } else {
                 std::uint16_t x;
                 std::memcpy(&x, &img.image[off], 2);
-                v = srgb_to_linear(static_cast<float>(x) / 65535.f);
+                v = transfer(static_cast<float>(x) / 65535.f);
             }
             t.rgb[i * 3 + c] = v;
         }
@@ -390,21 +393,21 @@ struct loader {
     const tinygltf::Model& m;
     const load_options& opt;
     scene& s;
-    std::map<int, int> texture_of_image;
+    std::map<std::pair<int, bool>, int> texture_of_image;  ///< (image, decoded from sRGB) -> texture
     std::vector<int> camera_nodes;
 
-    int texture_for(int tex_index, const std::string& what) {
+    int texture_for(int tex_index, const std::string& what, bool srgb = true) {
         if (tex_index < 0) return -1;
         if (static_cast<size_t>(tex_index) >= m.textures.size())
             throw scene_error(what + ": texture index " + std::to_string(tex_index) + " out of range");
         const int src = m.textures[static_cast<size_t>(tex_index)].source;
         if (src < 0 || static_cast<size_t>(src) >= m.images.size())
             throw scene_error(what + ": texture #" + std::to_string(tex_index) + " has no valid image source");
-        auto it = texture_of_image.find(src);
+        auto it = texture_of_image.find({src, srgb});
         if (it != texture_of_image.end()) return it->second;
-        s.textures.push_back(decode_texture(m.images[static_cast<size_t>(src)], what + " image #" + std::to_string(src)));
+        s.textures.push_back(decode_texture(m.images[static_cast<size_t>(src)], what + " image #" + std::to_string(src), srgb));
         const int id = static_cast<int>(s.textures.size()) - 1;
-        texture_of_image[src] = id;
+        texture_of_image[{src, srgb}] = id;
         return id;
     }
 
@@ -483,6 +486,18 @@ struct loader {
             if (!finite3(mat.emission) || !finite3(mat.base_color) || mat.emission.x < 0 || mat.emission.y < 0 ||
                 mat.emission.z < 0)
                 throw scene_error("material '" + mat.name + "': emission or base colour is not finite and >= 0");
+            if (gm.normalTexture.index >= 0) {  // (linear: not decoded from sRGB)
+                const std::string nt = "material '" + mat.name + "' normalTexture";
+                mat.normal_texture = texture_for(gm.normalTexture.index, nt, false);
+                mat.normal_texcoord = gm.normalTexture.texCoord;
+                tinygltf::TextureInfo ti;
+                ti.index = gm.normalTexture.index;
+                ti.texCoord = gm.normalTexture.texCoord;
+                ti.extensions = gm.normalTexture.extensions;
+                mat.normal_sampler = sampler_for(ti, mat.normal_texcoord, nt);
+                mat.normal_scale = static_cast<float>(gm.normalTexture.scale);
+                if (!std::isfinite(mat.normal_scale)) throw scene_error(nt + ": scale is not finite");
+            }
             if (gm.emissiveTexture.index >= 0 && !is_black(mat.emission)) {  // (sRGB, like the base colour)
                 mat.emissive_texture = texture_for(gm.emissiveTexture.index, "material '" + mat.name + "' emissiveTexture");
                 mat.emissive_texcoord = gm.emissiveTexture.texCoord;
@@ -513,6 +528,8 @@ struct loader {
             s.uv1.push_back({0.f, 0.f});
             s.colors.push_back({1.f, 1.f, 1.f});
             s.alphas.push_back(1.f);
+            s.tangents.push_back({0.f, 0.f, 0.f});
+            s.tangent_w.push_back(0.f);
         }
         const auto mi = static_cast<std::int32_t>(s.materials.size() - 1);
         s.triangles.push_back({{base, base + 1, base + 2}, mi, light_index});
@@ -803,6 +820,18 @@ struct loader {
                 uv[k] = read_vec2(m, it->second, label + " TEXCOORD_" + std::to_string(k));
                 if (uv[k].size() != pos.size()) throw scene_error(label + ": TEXCOORD count differs from POSITION count");
             }
+        std::vector<v3> tan;
+        std::vector<float> tan_w;
+        if (auto it = p.attributes.find("TANGENT"); it != p.attributes.end()) {
+            const accessor_view tv = view_accessor(m, it->second, label + " TANGENT");
+            if (tv.components != 4 || tv.count != pos.size())
+                throw scene_error(label + ": TANGENT must be VEC4 with one element per vertex");
+            for (size_t i = 0; i < tv.count; ++i) {
+                tan.push_back({static_cast<float>(read_component(tv, i, 0)), static_cast<float>(read_component(tv, i, 1)),
+                               static_cast<float>(read_component(tv, i, 2))});
+                tan_w.push_back(read_component(tv, i, 3) < 0 ? -1.f : 1.f);
+            }
+        }
         std::vector<v3> col;
         std::vector<float> col_alpha;
         if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
@@ -844,6 +873,17 @@ struct loader {
             s.uv1.push_back(uv[1].empty() ? v2{0.f, 0.f} : uv[1][i]);
             s.colors.push_back(col.empty() ? v3{1.f, 1.f, 1.f} : col[i]);
             s.alphas.push_back(col_alpha.empty() ? 1.f : col_alpha[i]);
+            // tangents move with the node (not as normals); a mirroring transform flips the handedness
+            v3 tw{0.f, 0.f, 0.f};
+            float ww = 0.f;
+            if (!tan.empty() && finite3(tan[i])) {
+                tw = xform_vector(world, tan[i]);
+                const float l = rectsample::length(tw);
+                if (l > 0.f && std::isfinite(l)) tw = tw / l, ww = mirrored ? -tan_w[i] : tan_w[i];
+                else tw = {0.f, 0.f, 0.f};
+            }
+            s.tangents.push_back(tw);
+            s.tangent_w.push_back(ww);
         }
         const size_t first = s.triangles.size();
         auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -1078,6 +1118,41 @@ v3 texture::lookup(v2 uv, const texture_sampler& smp) const {
 float texture::alpha_lookup(v2 uv, const texture_sampler& smp) const {
     if (alpha.empty()) return 1.f;
     return filtered(*this, uv, smp, 1.f, [&](size_t k) { return alpha[k]; });
+}
+
+v3 scene::normal_mapped(const triangle& t, float u, float v, const v3& n, const v3& ng) const {
+    const material& mat = materials[static_cast<size_t>(t.material)];
+    if (mat.normal_texture < 0) return n;
+    const v3 tx = textures[static_cast<size_t>(mat.normal_texture)].lookup(texcoord(t, mat.normal_texcoord, u, v),
+                                                                           mat.normal_sampler);
+    const v3 m{(2.f * tx.x - 1.f) * mat.normal_scale, (2.f * tx.y - 1.f) * mat.normal_scale, 2.f * tx.z - 1.f};
+    // tangent frame: the TANGENT attribute (bitangent = n x t * w), else from the texture
+    // coordinates' derivatives; +Y of a glTF normal map points up the image, i.e. along -dp/dv
+    v3 T;
+    float w;
+    if (tangent_w[t.v[0]] != 0.f && tangent_w[t.v[1]] != 0.f && tangent_w[t.v[2]] != 0.f) {
+        T = tangents[t.v[0]] * (1.f - u - v) + tangents[t.v[1]] * u + tangents[t.v[2]] * v;
+        w = tangent_w[t.v[0]];
+    } else {
+        const auto& uvs = mat.normal_texcoord == 1 ? uv1 : uv0;
+        const v3 e1 = positions[t.v[1]] - positions[t.v[0]], e2 = positions[t.v[2]] - positions[t.v[0]];
+        const v2 d1{uvs[t.v[1]].x - uvs[t.v[0]].x, uvs[t.v[1]].y - uvs[t.v[0]].y};
+        const v2 d2{uvs[t.v[2]].x - uvs[t.v[0]].x, uvs[t.v[2]].y - uvs[t.v[0]].y};
+        const float det = d1.x * d2.y - d2.x * d1.y;
+        if (!(std::abs(det) > 0.f) || !std::isfinite(det)) return n;  // no parametrisation: no map
+        const v3 dpdu = (e1 * d2.y - e2 * d1.y) / det, dpdv = (e2 * d1.x - e1 * d2.x) / det;
+        T = dpdu;
+        w = rectsample::dot(rectsample::cross(n, T), dpdv) > 0.f ? -1.f : 1.f;
+    }
+    T = T - n * rectsample::dot(n, T);
+    const float lt = rectsample::length(T);
+    if (!(lt > 0.f) || !std::isfinite(lt)) return n;
+    T = T / lt;
+    v3 r = T * m.x + rectsample::cross(n, T) * (w * m.y) + n * m.z;
+    const float lr = rectsample::length(r);
+    if (!(lr > 0.f) || !std::isfinite(lr)) return n;
+    r = r / lr;
+    return rectsample::dot(r, ng) > 0.f ? r : n;  // (a normal tilted below the surface: not used)
 }
 
 bool scene::stops(const triangle& t, float u, float v, float xi) const {

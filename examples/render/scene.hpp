@@ -59,6 +59,10 @@ struct material {
     float alpha_factor = 1.f, alpha_cutoff = 0.5f;
     v3 emission{0.f, 0.f, 0.f};
     int emissive_texture = -1;  ///< index into scene::textures (emission is then emission x texel)
+    int normal_texture = -1;    ///< tangent-space normal map (linear), -1 if none
+    int normal_texcoord = 0;
+    texture_sampler normal_sampler;
+    float normal_scale = 1.f;
     int emissive_texcoord = 0;
     texture_sampler emissive_sampler;
     bool double_sided = false;
@@ -103,6 +107,8 @@ struct scene {
     std::vector<v2> uv0, uv1;     ///< per vertex, (0,0) where absent
     std::vector<v3> colors;       ///< per vertex COLOR_0 (linear RGB), (1,1,1) where absent
     std::vector<float> alphas;    ///< per vertex COLOR_0 alpha, 1 where absent
+    std::vector<v3> tangents;     ///< per vertex TANGENT (unit, world space), 0 where absent
+    std::vector<float> tangent_w; ///< its handedness (+-1), 0 where absent
     std::vector<triangle> triangles;
     std::vector<material> materials;
     std::vector<texture> textures;
@@ -112,6 +118,9 @@ struct scene {
     std::vector<std::string> warnings;
     int emitters_not_rectangles = 0;  ///< emissive primitives seen only directly (and via --mis)
 
+    /// The shading normal n (unit, on the side of the front geometric normal ng) perturbed by the
+    /// material's normal map at barycentric (u, v); n itself without one.
+    v3 normal_mapped(const triangle& t, float u, float v, const v3& n, const v3& ng) const;
     /// Whether a ray hitting triangle t at barycentric (u, v) stops there (glTF alphaMode; `xi` in
     /// [0,1) decides blend's coverage); true for opaque materials.
     bool stops(const triangle& t, float u, float v, float xi) const;

@@ -325,6 +325,32 @@ def main():
                                                                     screen_mat("BLEND", alpha))], cam))
     write("plane_alpha_opaque.gltf", doc(lamp_plane + [("screen", screen[0], screen[1], screen_mat("OPAQUE", 1.0))], cam))
 
+    # normal maps: a constant texel tilting the plane's shading normal (+X of the map along u,
+    # +Y up the image, i.e. towards -v), against the plane with that normal as its NORMAL; and
+    # with a TANGENT attribute of handedness -1 (+Y along +v)
+    texel = [int(round((c + 1.0) / 2.0 * 255.0)) for c in (0.3, 0.4, math.sqrt(1.0 - 0.25))]
+    mx, my, mz = [2.0 * c / 255.0 - 1.0 for c in texel]
+
+    def unit(v):
+        n = math.sqrt(sum(c * c for c in v))
+        return [c / n for c in v]
+
+    def normal_map(d):
+        d["images"] = [{"uri": png_rgb(1, 1, [tuple(texel)])}]
+        d["textures"] = [{"source": 0}]
+        d["materials"][0]["normalTexture"] = {"index": 0}
+    for suffix, w in (("", None), ("_tangent", -1.0)):
+        attrs = {"TEXCOORD_0": uvs}
+        if w is not None:
+            attrs["TANGENT"] = ("VEC4", [(1.0, 0.0, 0.0, w)] * 4)
+        write("plane_normalmap%s.gltf" % suffix, doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]), attrs),
+                                                     ("light", light[0], light[1], emitter(10.0))], cam, normal_map))
+        # world normal: tangent +x, normal +y, bitangent n x t * w = -z * (w or +1)
+        nrm = unit([mx, mz, -my * (w or 1.0)])
+        write("plane_normal_tilted%s.gltf" % suffix, doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]),
+                                                          {"NORMAL": ("VEC3", [tuple(nrm)] * 4)}),
+                                                         ("light", light[0], light[1], emitter(10.0))], cam))
+
     # a KHR_lights_punctual point light next to the rectangle light: ignored, with a warning
     def punctual(d):
         d["extensionsUsed"] = ["KHR_lights_punctual"]

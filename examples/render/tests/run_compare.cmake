@@ -6,6 +6,7 @@
 #                     (B is the noise-free exact-unoccluded reference) | close (both noise-free:
 #                     equal up to float rounding)
 #   SCENE_B           optional: B renders this scene instead of SCENE
+#   REL               optional: the relative tolerance of MODE close (default 1e-5)
 # A method this build does not have yet makes the test print SKIPPED (see SKIP_REGULAR_EXPRESSION).
 file(MAKE_DIRECTORY "${DIR}")
 set(_scene_A "${SCENE}")
@@ -27,7 +28,7 @@ foreach(side A B)
   endif()
 endforeach()
 if(MODE STREQUAL "close")
-  execute_process(COMMAND ${COMPARE} close "${DIR}/${NAME}-A.exr" "${DIR}/${NAME}-B.exr" RESULT_VARIABLE rc)
+  execute_process(COMMAND ${COMPARE} close "${DIR}/${NAME}-A.exr" "${DIR}/${NAME}-B.exr" ${REL} RESULT_VARIABLE rc)
 elseif(MODE STREQUAL "same")
   execute_process(COMMAND ${COMPARE} same "${DIR}/${NAME}-A.exr" "${DIR}/${NAME}-B.exr" RESULT_VARIABLE rc)
 elseif(MODE STREQUAL "reference")

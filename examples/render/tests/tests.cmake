@@ -20,12 +20,13 @@ endfunction()
 # Two scenes rendered and compared: scene_a with a_args against scene_b with b_args; further
 # arguments are test properties (e.g. PASS_REGULAR_EXPRESSION for a comparison that must fail).
 function(rsr_pair_test name scene_a scene_b mode a_args b_args)
+  cmake_parse_arguments(PARSE_ARGV 6 _pt "" "REL" "")
   add_test(NAME render.${name}
            COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:rectsample-render>
                    -DCOMPARE=$<TARGET_FILE:rectsample-render-compare> -DSCENE=${scene_a} -DSCENE_B=${scene_b}
                    -DDIR=${_rsr_dir} -DNAME=${name} "-DA_ARGS=${a_args}" "-DB_ARGS=${b_args}" -DMODE=${mode}
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
-  set_tests_properties(render.${name} PROPERTIES LABELS render ${ARGN})
+                   "-DREL=${_pt_REL}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_compare.cmake)
+  set_tests_properties(render.${name} PROPERTIES LABELS render ${_pt_UNPARSED_ARGUMENTS})
 endfunction()
 
 function(rsr_fail_test name expect)  # remaining arguments: the renderer's arguments
@@ -130,6 +131,16 @@ rsr_pair_test(alpha.blend1_is_opaque "${_rsr_data}/plane_alpha_blend1.gltf" "${_
               "${_alpha}" "${_alpha}")
 rsr_pair_test(alpha.blend_threads "${_rsr_data}/plane_alpha_blend05.gltf" "${_rsr_data}/plane_alpha_blend05.gltf" same
               "${_alpha};--threads;1" "${_alpha};--threads;2")
+
+# --- normal maps (linear, tangent space: +X along u, +Y up the image; the TANGENT attribute's
+#     handedness when given): a constant texel is the plane with that normal as its NORMAL
+#     (noise-free; 1e-4: the two normals are rounded differently), with and without TANGENT
+rsr_pair_test(normal_map.derivatives "${_rsr_data}/plane_normalmap.gltf" "${_rsr_data}/plane_normal_tilted.gltf" close
+              "${_exact}" "${_exact}" REL 1e-4)
+rsr_pair_test(normal_map.tangent "${_rsr_data}/plane_normalmap_tangent.gltf" "${_rsr_data}/plane_normal_tilted_tangent.gltf"
+              close "${_exact}" "${_exact}" REL 1e-4)
+rsr_pair_test(normal_map.handedness_matters "${_rsr_data}/plane_normalmap.gltf" "${_rsr_data}/plane_normalmap_tangent.gltf"
+              close "${_exact}" "${_exact}" REL 1e-4 PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
 
 add_test(NAME render.punctual_lights_warn
          COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png

@@ -16,7 +16,8 @@ The camera is the scene's first perspective or orthographic camera, or (for scen
 renderer used, read from its JSON sidecar (`camera_used`). Base colour textures are
 translated when their factor is 1 and they have no transform; varying vertex colours,
 emissive textures, alpha from textures or vertex colours (a constant alphaMode MASK / BLEND
-factor is: Mitsuba's mask BSDF), KHR_texture_transform and EXT_lights_area are not translated (the script refuses
+factor is: Mitsuba's mask BSDF), normal maps with a scale or TANGENT (plain ones are: Mitsuba's
+normalmap), KHR_texture_transform and EXT_lights_area are not translated (the script refuses
 scenes that use them rather than render something else). Run it with the Python that has
 Mitsuba 3 (integrations/mitsuba3/setup.sh installs one into build/mitsuba-venv).
 """
@@ -122,7 +123,7 @@ def write_ply(path, pos, nrm, tris, uv=None):
         f.write(faces.tobytes())
 
 
-def texture(doc, buffers, tmp, info, prim, factor, count):
+def texture(doc, buffers, tmp, info, prim, factor, count, suffix=""):
     """A base colour texture as a Mitsuba bitmap (sRGB, the glTF sampler's wrap and filter) and the
     primitive's texture coordinates. glTF's uv origin is the image's top-left, like Mitsuba's
     bitmap lookup of PLY texture coordinates (no flip)."""
@@ -138,7 +139,7 @@ def texture(doc, buffers, tmp, info, prim, factor, count):
     else:
         raise SystemExit("mitsuba_reference: external image files are not translated")
     ext = ".png" if img.get("mimeType", "image/png") == "image/png" or data[:4] == b"\x89PNG" else ".jpg"
-    path = os.path.join(tmp, "t%d%s" % (count, ext))
+    path = os.path.join(tmp, "t%d%s%s" % (count, suffix, ext))
     open(path, "wb").write(data)
     smp = doc.get("samplers", [{}])[tex["sampler"]] if "sampler" in tex else {}
     wraps = {33071: "clamp", 33648: "mirror", 10497: "repeat"}
@@ -201,7 +202,17 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
             emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
             if max(emission) > 0 and "emissiveTexture" in m:
                 raise SystemExit("mitsuba_reference: emissive textures are not translated")
-            bsdf = {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": reflectance}}
+            bsdf = {"type": "diffuse", "reflectance": reflectance}
+            if "normalTexture" in m:  # tangent space of dp/du (as ours without TANGENT), linear texels
+                nt = m["normalTexture"]
+                if nt.get("scale", 1.0) != 1.0 or "TANGENT" in prim["attributes"] or "extensions" in nt:
+                    raise SystemExit("mitsuba_reference: only plain normal maps (scale 1, no TANGENT) are translated")
+                nmap, nuv = texture(doc, buffers, tmp, nt, prim, [1, 1, 1], count, suffix="n")
+                if uv is not None and not np.array_equal(uv, nuv):
+                    raise SystemExit("mitsuba_reference: normal and base colour textures on different uv sets")
+                uv = nuv
+                bsdf = {"type": "normalmap", "normalmap": dict(nmap, raw=True), "bsdf": bsdf}
+            bsdf = {"type": "twosided", "bsdf": bsdf}
             mode = m.get("alphaMode", "OPAQUE")
             if mode != "OPAQUE":  # glTF alpha as coverage: Mitsuba's mask (a constant alpha only)
                 if "baseColorTexture" in pbr or "COLOR_0" in prim["attributes"]:
