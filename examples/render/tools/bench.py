@@ -5,7 +5,7 @@ For each scene and method: `--repeat` runs at the given size, keep the fastest (
 is shared: the minimum is the least disturbed run). Prints a Markdown table of shadow rays
 per second and the split of thread time into light sampling / shading / tracing / other.
 
-  bench.py RENDERER [--methods area,sr,...] [--size 256] [--spp 4] [--light-samples 16]
+  bench.py RENDERER [--methods area,sr,...] [--size 256] [--spp 16] [--light-samples 16]
            [--threads 2] [--repeat 3] [--scenes a.gltf,b.glb] [--mis]
 Standard library only.
 """
@@ -28,7 +28,7 @@ def main():
     ap.add_argument("renderer")
     ap.add_argument("--methods", default="area")
     ap.add_argument("--size", type=int, default=256)
-    ap.add_argument("--spp", type=int, default=4)
+    ap.add_argument("--spp", type=int, default=16)  # (docs/performance.md: 4 spp is mostly fixed costs)
     ap.add_argument("--light-samples", type=int, default=16)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--repeat", type=int, default=3)
