@@ -255,7 +255,7 @@ struct integrator_base {
         }
         h.tri = &tri;
         h.mat = &s.materials[static_cast<size_t>(tri.material)];
-        if (h.mat->normal_texture >= 0) ns = s.normal_mapped(tri, u, v, ns, ng);
+        ns = s.normal_mapped(tri, u, v, ns, ng);
         h.ng = h.front ? ng : -ng;
         h.ns = h.front ? ns : -ns;
         // glTF base colour: factor x texture x COLOR_0
@@ -270,7 +270,7 @@ struct integrator_base {
     v3 emitted(const hit_info& h) const {
         if (is_black(h.mat->emission)) return {0.f, 0.f, 0.f};
         if (!h.front && !h.mat->double_sided) return {0.f, 0.f, 0.f};
-        return h.mat->emissive_texture >= 0 ? s.emission_at(*h.tri, h.bu, h.bv) : h.mat->emission;
+        return s.emission_at(*h.tri, h.bu, h.bv);
     }
 
     /// Can light k contribute at h at all? (front side of a one-sided light, some corner above the tangent plane)

@@ -347,42 +347,34 @@ texture decode_texture(const tinygltf::Image& img, const std::string& what, bool
     t.width = img.width;
     t.height = img.height;
     t.rgb.resize(n * 3);
-    // decode through a 256-entry table for 8-bit images
+    const auto comps = static_cast<size_t>(img.component);
+    auto stored = [&](size_t i, size_t ch) {  // channel ch of texel i as stored, in [0, 1]
+        const size_t off = (i * comps + ch) * bpc;
+        if (bpc == 1) return static_cast<float>(img.image[off]) / 255.f;
+        std::uint16_t x;
+        std::memcpy(&x, &img.image[off], 2);
+        return static_cast<float>(x) / 65535.f;
+    };
+    // colour through a 256-entry table for 8-bit images
     std::array<float, 256> lut{};
     auto transfer = [srgb](float x) { return srgb ? srgb_to_linear(x) : x; };
     for (int i = 0; i < 256; ++i) lut[static_cast<size_t>(i)] = transfer(static_cast<float>(i) / 255.f);
     for (size_t i = 0; i < n; ++i)
         for (size_t c = 0; c < 3; ++c) {
-            const size_t src = std::min(c, static_cast<size_t>(img.component) - 1);
             // 1 or 2 components: grey (+ alpha): replicate the grey channel
-            const size_t ch = img.component <= 2 ? 0 : src;
-            const size_t off = (i * static_cast<size_t>(img.component) + ch) * bpc;
-            float v;
-            if (bpc == 1) {
-                v = lut[img.image[off]];
-            } else {
-                std::uint16_t x;
-                std::memcpy(&x, &img.image[off], 2);
-                v = transfer(static_cast<float>(x) / 65535.f);
-            }
-            t.rgb[i * 3 + c] = v;
+            const size_t ch = comps <= 2 ? 0 : std::min(c, comps - 1);
+            t.rgb[i * 3 + c] = bpc == 1 ? lut[img.image[(i * comps + ch) * bpc]] : transfer(stored(i, ch));
         }
-    if (img.component == 2 || img.component == 4) {  // alpha is linear
+    if (comps == 2 || comps == 4) {  // alpha is linear
         t.alpha.resize(n);
-        const size_t ch = static_cast<size_t>(img.component) - 1;
-        for (size_t i = 0; i < n; ++i) {
-            const size_t off = (i * static_cast<size_t>(img.component) + ch) * bpc;
-            if (bpc == 1) {
-                t.alpha[i] = static_cast<float>(img.image[off]) / 255.f;
-            } else {
-                std::uint16_t x;
-                std::memcpy(&x, &img.image[off], 2);
-                t.alpha[i] = static_cast<float>(x) / 65535.f;
-            }
-        }
+        for (size_t i = 0; i < n; ++i) t.alpha[i] = stored(i, comps - 1);
     }
     return t;
 }
+
+/// Cell of coordinate c in [0, 1] on a grid of n cells, clamped (as a float: no cast of a value
+/// out of int's range).
+int grid_cell(float c, int n) { return static_cast<int>(std::max(0.f, std::min(float(n - 1), std::floor(c * float(n))))); }
 
 std::string mesh_label(const tinygltf::Mesh& mesh, int mi, size_t pi) {
     std::string s = mesh.name.empty() ? "mesh #" + std::to_string(mi) : "mesh '" + mesh.name + "'";
@@ -629,10 +621,9 @@ struct loader {
                 const float c[2] = {rectsample::dot(d, L.shape.ux) / L.shape.lx, rectsample::dot(d, L.shape.uy) / L.shape.ly};
                 for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
             }
-            auto cell = [n](float c) { return static_cast<int>(std::max(0.f, std::min(float(n - 1), std::floor(c * float(n))))); };
             const float pad = 1e-4f;  // triangles on a cell's border belong to both
-            for (int j = cell(lo[1] - pad); j <= cell(hi[1] + pad); ++j)
-                for (int i = cell(lo[0] - pad); i <= cell(hi[0] + pad); ++i)
+            for (int j = grid_cell(lo[1] - pad, n); j <= grid_cell(hi[1] + pad, n); ++j)
+                for (int i = grid_cell(lo[0] - pad, n); i <= grid_cell(hi[0] + pad, n); ++i)
                     bins[static_cast<size_t>(j * n + i)].push_back(static_cast<std::uint32_t>(t));
         }
         L.cell_start.push_back(0);
@@ -723,27 +714,23 @@ struct loader {
     /// One planar piece -> a rectangle light, if it is one (see planar_pieces).
     bool rect_piece(const std::string& name, const std::vector<size_t>& tris, const material& mat) {
         // the piece's plane: area-weighted normal through its first corner (in double)
-        std::array<double, 3> nsum{0, 0, 0};
+        using d3 = rectsample::vec3<double>;
+        d3 nsum{0, 0, 0};
         double area = 0;
         std::vector<std::uint32_t> verts;
         for (size_t t : tris) {
             const auto& tr = s.triangles[t];
             const v3 a = s.positions[tr.v[0]], b = s.positions[tr.v[1]], c = s.positions[tr.v[2]];
-            const v3 n = rectsample::cross(b - a, c - a);
-            nsum[0] += double(n.x), nsum[1] += double(n.y), nsum[2] += double(n.z);
-            area += 0.5 * double(rectsample::length(n));
+            const d3 n = rectsample::vec_cast<double>(rectsample::cross(b - a, c - a));
+            nsum = nsum + n;
+            area += 0.5 * rectsample::length(n);
             verts.insert(verts.end(), {tr.v[0], tr.v[1], tr.v[2]});
         }
-        const double nl = std::sqrt(nsum[0] * nsum[0] + nsum[1] * nsum[1] + nsum[2] * nsum[2]);
-        if (!(nl > 0)) return false;
-        const std::array<double, 3> n{nsum[0] / nl, nsum[1] / nl, nsum[2] / nl};
+        if (!(rectsample::length(nsum) > 0)) return false;
+        const d3 n = rectsample::normalize(nsum);
         // an in-plane basis (e1, e2) with e1 x e2 = n: counter-clockwise in it is the front face
-        const std::array<double, 3> t0 = std::abs(n[0]) < 0.6 ? std::array<double, 3>{1, 0, 0} : std::array<double, 3>{0, 1, 0};
-        const double tn = t0[0] * n[0] + t0[1] * n[1] + t0[2] * n[2];
-        std::array<double, 3> e1{t0[0] - tn * n[0], t0[1] - tn * n[1], t0[2] - tn * n[2]};
-        const double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-        for (double& c : e1) c /= l1;
-        const std::array<double, 3> e2{n[1] * e1[2] - n[2] * e1[1], n[2] * e1[0] - n[0] * e1[2], n[0] * e1[1] - n[1] * e1[0]};
+        const d3 t0 = std::abs(n.x) < 0.6 ? d3{1, 0, 0} : d3{0, 1, 0};
+        const d3 e1 = rectsample::normalize(t0 - n * rectsample::dot(t0, n)), e2 = rectsample::cross(n, e1);
         const v3 o = s.positions[verts[0]];
         struct pt {
             double x, y;
@@ -752,11 +739,10 @@ struct loader {
         std::vector<pt> q;
         double size = 0, off_plane = 0;
         for (std::uint32_t v : verts) {
-            const v3 d = s.positions[v] - o;
-            const double dx = double(d.x), dy = double(d.y), dz = double(d.z);
-            q.push_back({dx * e1[0] + dy * e1[1] + dz * e1[2], dx * e2[0] + dy * e2[1] + dz * e2[2], v});
-            off_plane = std::max(off_plane, std::abs(dx * n[0] + dy * n[1] + dz * n[2]));
-            size = std::max(size, std::sqrt(dx * dx + dy * dy + dz * dz));
+            const d3 d = rectsample::vec_cast<double>(s.positions[v] - o);
+            q.push_back({rectsample::dot(d, e1), rectsample::dot(d, e2), v});
+            off_plane = std::max(off_plane, std::abs(rectsample::dot(d, n)));
+            size = std::max(size, rectsample::length(d));
         }
         const double tol = double(opt.rect_tolerance) * size;
         if (!(off_plane <= tol)) return false;
@@ -793,9 +779,8 @@ struct loader {
         for (size_t i = 0; i < 4; ++i) hull_area += 0.5 * turn(hull[0], hull[i], hull[(i + 1) % 4]);
         // the triangles tile the hull: no hole (less area), no overlap or fold (more)
         if (!(std::abs(area - hull_area) <= 4.0 * double(opt.rect_tolerance) * hull_area)) return false;
-        const v3 nf{float(n[0]), float(n[1]), float(n[2])};
         return add_rect_light(name, {s.positions[hull[0].v], s.positions[hull[1].v], s.positions[hull[2].v], s.positions[hull[3].v]},
-                              nf, mat, tris);
+                              rectsample::vec_cast<float>(n), mat, tris);
     }
 
     void primitive(const tinygltf::Mesh& mesh, int mi, size_t pi, const mat4& world) {
@@ -1082,11 +1067,8 @@ v3 scene::light_radiance_at(const rect_light& L, const v3& point) const {
     };
     const v3 d0 = point - L.shape.s;
     const int n = L.cells;
-    auto cell = [n](float c) {  // (clamped as a float: no cast of a value out of int's range)
-        return static_cast<int>(std::max(0.f, std::min(float(n - 1), std::floor(c * float(n)))));
-    };
-    const auto c = static_cast<size_t>(cell(rectsample::dot(d0, L.shape.uy) / L.shape.ly) * n +
-                                       cell(rectsample::dot(d0, L.shape.ux) / L.shape.lx));
+    const auto c = static_cast<size_t>(grid_cell(rectsample::dot(d0, L.shape.uy) / L.shape.ly, n) * n +
+                                       grid_cell(rectsample::dot(d0, L.shape.ux) / L.shape.lx, n));
     scan(L.cell_tris.data() + L.cell_start[c], L.cell_tris.data() + L.cell_start[c + 1]);
     if (!(best >= 0.f)) scan(L.textured_triangles.data(), L.textured_triangles.data() + L.textured_triangles.size());
     return at ? emission_at(*at, bu, bv) : L.radiance;
