@@ -294,6 +294,10 @@ def compare(ref, ours, ours_err, block):
         e = np.sqrt((ours_err[:hb * block, :wb * block] ** 2).reshape(hb, block, wb, block, 3).sum(axis=(1, 3))) / block ** 2
         z = np.abs(o - r) / np.maximum(e, 1e-30)
         print("ours' own noise per block: median z %.2f (the reference's noise is not included)" % np.median(z))
+        # the image mean's standard error, channels taken as fully correlated (an upper bound)
+        se = math.sqrt(float((ours_err.mean(axis=2) ** 2).sum())) / (h * w)
+        print("image means differ by %.2f of ours' standard errors (%.3g)" %
+              (abs(float(ours.mean()) - float(ref.mean())) / max(se, 1e-30), se))
     return float(np.median(rel)), float(ours.mean() / scale)
 
 

@@ -48,3 +48,31 @@ def test_render_matches_mitsuba(scene, method, tmp_path):
     # a convention error (camera, orientation, sidedness, units, filter) is off by far more
     assert abs(ratio - 1.0) < 0.01, r.stdout
     assert median < 0.01 and p95 < 0.05, r.stdout
+
+
+RANDOM_SCENE = ROOT / "examples" / "render" / "tools" / "random_scene.py"
+
+
+@pytest.mark.skipif(not (RENDER and os.path.exists(RENDER)), reason="no rectsample-render (RECTSAMPLE_RENDER)")
+@pytest.mark.parametrize("seed", [1, 2, 3, 4])
+@pytest.mark.parametrize("method", ["sr", "as"])
+def test_random_scene_matches_mitsuba(seed, method, tmp_path):
+    """Scenes nobody picked (random_scene.py): boxes, quads and 1-3 rectangle lights of any size and
+    orientation, some seen directly, some facing away."""
+    scene = tmp_path / ("random%d.gltf" % seed)
+    subprocess.run([sys.executable, str(RANDOM_SCENE), str(seed), str(scene)], check=True)
+    ours = tmp_path / "ours.exr"
+    subprocess.run([RENDER, str(scene), "-o", str(ours), "--stderr-out", str(tmp_path / "ours_err.exr"), "--width", "64",
+                    "--height", "64", "--spp", "64", "--method", method, "--seed", "3", "--quiet", "--no-png"], check=True)
+    r = subprocess.run([sys.executable, str(TOOL), str(scene), "-o", str(tmp_path / "ref.exr"), "--width", "64",
+                        "--height", "64", "--spp", "1024", "--variant", "scalar_rgb", "--compare", str(ours),
+                        "--compare-err", str(tmp_path / "ours_err.exr")], check=True, capture_output=True, text=True)
+    print(r.stdout)
+    ratio = float(re.search(r"\(ratio ([0-9.]+)\)", r.stdout).group(1))
+    median = float(re.search(r"median \|diff\|/ref ([0-9.]+)", r.stdout).group(1))
+    z = float(re.search(r"differ by ([0-9.]+) of ours' standard errors", r.stdout).group(1))
+    # a small light seen directly makes the image mean noisy (pixel coverage): the means must agree
+    # within 5 of our standard errors, or within 0.5% (the reference's own noise at 1024 spp,
+    # which our standard error does not include: measured 0.2% on smooth scenes)
+    assert z < 5 or abs(ratio - 1.0) < 0.005, r.stdout
+    assert median < 0.01, r.stdout
