@@ -7,7 +7,8 @@ two-sided Lambertian surfaces of the base colour factor, emitters of radiance em
 x KHR_materials_emissive_strength (one-sided along the triangles' front normal unless the
 material is doubleSided), a box pixel filter, direct lighting only (Mitsuba's `direct`
 integrator, emitter and BSDF samples combined by MIS). Then, with --compare, the two images
-are compared block by block.
+are compared block by block (and, with --compare-err, the difference of the image means is
+given in our standard errors).
 
   mitsuba_reference.py SCENE -o REF.exr [--width W --height H --spp N] [--camera-json SIDECAR]
                        [--compare OURS.exr [--compare-err OURS_err.exr]] [--block 8]
