@@ -288,18 +288,35 @@ private:
         // Omega: one merged VOS atan2
         const detail::sin_cos<T> vos_raw =
             detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
-        omega_ = lit<T>(2) * detail::atan2_upper(abs(vos_raw.s), vos_raw.c);
+        // 1 / Omega (the pdf): for Omega <= pi/2 (|s| <= c) and float lanes, the reciprocal of
+        // 2 atan(s / c) by its own polynomial, which need not wait for the angle; else 1 / Omega.
+        // Omega itself only where the map or the other case needs it.
+        using M = mask_t<T>;
+        const T vs = abs(vos_raw.s), vc = vos_raw.c;
+        T inv_omega = lit<T>(0);
+        M small = M(false);
+        if constexpr (detail::is_float_lane<T>) {
+            small = vs <= vc;  // (false for NaN; s = c = 0 gives NaN below, i.e. Omega = 0)
+            inv_omega = detail::inv_twice_atan01(vs / vc, vc / vs);
+        }
+        if (map || !all_of<T>(small)) {
+            omega_ = lit<T>(2) * detail::atan2_upper(vs, vc);
+            inv_omega = select<T>(small, inv_omega, one / omega_);  // (Omega = 0 gives inf)
+        }
         // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
         const T xcs = xc * k_, ycs = yc * k_;
         const T dc2 = xcs * xcs + ycs * ycs + h2;
         const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
         const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
-        using M = mask_t<T>;
         taylor_ = mask_and<M>(valid_, rad2 < tay * tay * dc2);
-        ident_ = mask_and<M>(mask_and<M>(valid_, !taylor_),
-                             !(omega_ >= static_cast<T>(static_cast<scalar_t<T>>(prm.small_angle))));
-        const M omega_ok = mask_and<M>(omega_ > zero, isfinite(omega_));
-        inv_omega_ = one / select<T>(omega_ok, omega_, one);
+        // Omega >= small_angle as 1 / Omega <= 1 / small_angle (inf and NaN, i.e. Omega = 0, fail it)
+        const T inv_small = static_cast<T>(static_cast<scalar_t<T>>(
+            prm.small_angle > 0 ? 1 / prm.small_angle : std::numeric_limits<double>::infinity()));
+        ident_ = mask_and<M>(mask_and<M>(valid_, !taylor_), !(inv_omega <= inv_small));
+        const M omega_ok = mask_and<M>(inv_omega > zero, isfinite(inv_omega));
+        // (not finite and positive only in lanes that are invalid or in a fallback regime, whose
+        // density replaces it: no select on the pdf's path)
+        inv_omega_ = inv_omega;
         valid_ = mask_and<M>(valid_, mask_or<M>(mask_or<M>(taylor_, ident_), omega_ok));
         // every squared distance of the setup and the map contains h^2: with h below sqrt of the
         // smallest normal number (x 8) in units of the largest length, they leave the normal range
@@ -492,8 +509,11 @@ public:
     RECTSAMPLE_SR_INLINE T pdf(const vec3<T>& wi) const {
         const mask_t<T> in = inside_direction(wi);
         if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
-        T pdf = inv_omega_;
-        if (any_of<T>(mask_and<mask_t<T>>(in, mask_or<mask_t<T>>(taylor_, ident_)))) {  // densities that depend on the hit: the precise one
+        using M = mask_t<T>;
+        T pdf = inv_omega_;  // finite and positive in every lane inside and not in a fallback regime
+        M ok = in;
+        const M fallback = mask_and<M>(in, mask_or<M>(taylor_, ident_));
+        if (any_of<T>(fallback)) {  // densities that depend on the hit: the precise one
             const foot_hit fh = wide_hit(wi);
             const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * lxo_ * lyo_);
             const T x = clamp(fh.x * k_, x0_, x1_);
@@ -501,10 +521,11 @@ public:
             const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
             const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
             pdf = select<T>(taylor_, pa, select<T>(ident_, pi, pdf));
+            // (> 0 also drops a fallback density whose wide-precision hit disagrees about the side
+            // for a direction grazing the plane: such a direction misses the light)
+            ok = mask_and<M>(ok, mask_or<M>(!fallback, mask_and<M>(isfinite(pdf), pdf > lit<T>(0))));
         }
-        // (> 0 also drops a fallback density whose wide-precision hit disagrees about the side
-        // for a direction grazing the plane: such a direction misses the light)
-        return select<T>(mask_and<mask_t<T>>(in, mask_and<mask_t<T>>(isfinite(pdf), pdf > lit<T>(0))), pdf, lit<T>(0));
+        return select<T>(ok, pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).

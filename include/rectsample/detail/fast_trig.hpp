@@ -97,5 +97,25 @@ RECTSAMPLE_SR_INLINE T atan2_upper(const T& s, const T& c) {
     }
 }
 
+/// 1 / (2 atan(t)) for t in [0, 1], given t and 1 / t: Q(t^2) / (2 t) with Q(z) = t / atan(t)
+/// (smooth, from 1 to 4 / pi), degree 7 in z fitted here by Lawson's algorithm (max relative error
+/// 1.9e-8; evaluated in float, 2.9e-7 against long double over 2e7 points): the reciprocal of a
+/// solid angle 2 atan(t) without computing the angle first, so that no division waits for it.
+/// Float lanes only (others divide by the standard atan).
+template <class T>
+RECTSAMPLE_SR_INLINE T inv_twice_atan01(const T& t, const T& inv_t) {
+    if constexpr (is_float_lane<T>) {
+        // the coefficients halved (exact): 1 / (2 atan t) = (Q / 2) / t
+        const T z = t * t, z2 = z * z, z4 = z2 * z2;
+        const T q01 = lit<T>(0.5 * 1.0000000159391726L) + lit<T>(0.5 * 0.3333309812359676L) * z;
+        const T q23 = lit<T>(0.5 * -0.08883252006270868L) + lit<T>(0.5 * 0.046042971892956544L) * z;
+        const T q45 = lit<T>(0.5 * -0.02779543536495996L) + lit<T>(0.5 * 0.015396835788848538L) * z;
+        const T q67 = lit<T>(0.5 * -0.006063499643441564L) + lit<T>(0.5 * 0.001160219210230296L) * z;
+        return ((q01 + z2 * q23) + z4 * (q45 + z2 * q67)) * inv_t;
+    } else {
+        return lit<T>(0.5) / atan(t);
+    }
+}
+
 }  // namespace detail
 }  // namespace rectsample
