@@ -115,6 +115,42 @@ TEST_CASE("sr: solid angle agrees with Van Oosterom-Strackee in long double", "[
     REQUIRE(n > 900);
 }
 
+TEST_CASE("sr: the pdf is 1 / Omega to float precision, with and without the angle", "[sr]") {
+    // float lanes take 1 / Omega from detail::inv_twice_atan01 where Omega <= pi/2 (no atan), from
+    // 1 / (2 atan2) elsewhere: both against the long-double solid angle, and the kernel itself
+    LD worst_kernel = 0;
+    int points = 0;
+    for (int i = 1; i <= 200000; ++i) {
+        const float t = static_cast<float>(i) / 200000.0f;
+        for (const float tt : {t, t * 1e-20f}) {
+            const LD want = 1.0L / (2.0L * std::atan(static_cast<LD>(tt)));
+            worst_kernel = std::max(worst_kernel, rel_err(detail::inv_twice_atan01(tt, 1.0f / tt), want));
+            ++points;
+        }
+    }
+    INFO(points << " points, max relative error " << static_cast<double>(worst_kernel));
+    REQUIRE(worst_kernel <= 5e-7L);
+    rng r(31);
+    int small = 0, large = 0;
+    for (int k = 0; k < 4000; ++k) {
+        const setup s = (k % 2 == 0) ? r.typical() : r.tiny();
+        const rect<float> lf = rect_cast<float>(s.light);
+        const vec3<float> pf = vec_cast<float>(s.p);
+        const sr_sampler<float> sf(lf, pf);
+        if (!sf.valid() || sf.taylor_regime() || sf.identity_regime()) continue;
+        const LD want = solid_angle(rect_cast<LD>(lf), vec_cast<LD>(pf));
+        const light_sample<float> x = sf.sample({0.5f, 0.5f});
+        REQUIRE(x.valid);
+        INFO("configuration " << k << ": Omega " << static_cast<double>(want));
+        REQUIRE(rel_err(x.pdf * want, 1.0L) <= 1e-5L);  // float extents, as for solid_angle()
+        REQUIRE(std::abs(sr_sampler<float>::pdf(lf, pf, x.wi) - x.pdf) <= 1e-5f * x.pdf);  // (FMA contraction)
+        (want <= 1.5707963267948966L ? small : large)++;
+    }
+    INFO(small << " configurations with Omega <= pi/2, " << large << " above");
+    REQUIRE(small > 500);  // (measured: 922 and 77; tiny lights are mostly in the sec. 3.4 regime)
+    REQUIRE(large > 30);
+}
+
 TEST_CASE("sr: pdf is the exact density of the map, in every regime (finite differences, long double)", "[sr]") {
     rng r(2);
     // thresholds that put some configurations in each regime: SR, sec. 3.3 identity, sec. 3.4 area

@@ -1,17 +1,20 @@
 // rectsample/detail/fast_trig.hpp - the few trigonometric kernels the SR sampler needs.
 //
-// Only two kernels, on reduced ranges the callers guarantee, so no range reduction:
+// Three kernels, on reduced ranges the callers guarantee, so no range reduction:
 //   sincos_quadrant(w): sin and cos of w in [0, pi/2];
-//   atan2_upper(s, c): the angle in [0, pi] of a point (c, s) with s >= 0.
+//   atan2_upper(s, c): the angle in [0, pi] of a point (c, s) with s >= 0;
+//   inv_twice_atan01(t, 1/t): 1 / (2 atan t) for t in [0, 1] (a solid angle's reciprocal).
 // For float lanes (float, or a packet of floats) they are short polynomials, branch-free
 // (select), fitted here by iteratively reweighted least squares (near-minimax):
 //   sin(w) = w P(w^2), deg 4 in w^2: max relative error 4.3e-9 on [0, pi/2] (fit);
 //   cos(w) = Q(w^2), deg 5: max absolute error 2.2e-10 on [0, pi/2] (fit);
-//   atan(t) = t R(t^2), deg 7: max relative error 8.9e-8 on [0, 1] (fit).
+//   atan(t) = t R(t^2), deg 7: max relative error 8.9e-8 on [0, 1] (fit);
+//   t / atan(t) = Q(t^2), deg 7: max relative error 1.9e-8 on [0, 1] (fit, Lawson).
 // All evaluated by Estrin's scheme (short dependency chains; x86-64-v2 has no FMA).
 // Evaluated in float (Estrin), measured against long double over 1e7 points each (docs/methods/
 // sr.md): sin <= 2.1e-7 relative (3.5 ulp), cos <= 1.1e-7 absolute, atan2 <= 3.2e-7 absolute and
-// relative; the sampler needs ~1e-5 (Omega scales u). Double and long double lanes call the standard library.
+// relative, 1 / (2 atan t) <= 2.9e-7 relative (2e7 points); the sampler needs ~1e-5 (Omega scales u).
+// Double and long double lanes call the standard library.
 #pragma once
 
 #include "../value.hpp"
