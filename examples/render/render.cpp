@@ -202,7 +202,8 @@ struct integrator_base {
     integrator_base(const scene& sc, const render_options& o, RTCScene r, const camera& c)
         : s(sc), opt(o), rtc(r), cam(c) {
         const v3 ext = s.bounds_max - s.bounds_min;
-        const float size = std::max({max_comp(ext), std::abs(max_comp(s.bounds_max)), std::abs(max_comp(s.bounds_min * -1.f)), 1e-6f});
+        // (the floor only keeps eps > 0 for a scene of one point: the offset scales with the scene)
+        const float size = std::max({max_comp(ext), std::abs(max_comp(s.bounds_max)), std::abs(max_comp(s.bounds_min * -1.f)), 1e-30f});
         eps = 2e-5f * size;
         strata(o.light_samples, nx, ny);
         const float aspect = render_aspect(cam, o);
@@ -238,9 +239,8 @@ struct integrator_base {
         h.bu = u;
         h.bv = v;
         h.p = a * w + b * u + c * v;
-        v3 ng = rectsample::cross(b - a, c - a);  // front (counter-clockwise) geometric normal
-        const float lg = rectsample::length(ng);
-        ng = lg > 0.f ? ng / lg : v3{0.f, 0.f, 1.f};
+        v3 ng = triangle_normal(a, b, c).n;  // front (counter-clockwise) geometric normal
+        if (ng.x == 0.f && ng.y == 0.f && ng.z == 0.f) ng = {0.f, 0.f, 1.f};
         h.front = rectsample::dot(ng, dir) < 0.f;
         // shading normal on the front side (the normal map is applied there), then both normals
         // turned towards the ray's origin

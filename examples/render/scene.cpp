@@ -105,6 +105,14 @@ mat4 normal_matrix(const mat4& m) {
     set(2, 2, a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0));
     if (det3(m) < 0)
         for (double& x : r) x = -x;
+    // divided by its largest entry (only directions matter): for a node scaled by 1e10 the
+    // cofactors are 1e20, and a float normal of that length overflows when normalised
+    double big = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) big = std::max(big, std::abs(r[static_cast<size_t>(j * 4 + i)]));
+    if (big > 0 && std::isfinite(big))
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) r[static_cast<size_t>(j * 4 + i)] /= big;
     r[15] = 1;
     return r;
 }
@@ -537,10 +545,12 @@ struct loader {
         for (size_t t = first_tri; t < first_tri + tri_count; ++t) {
             const auto& tr = s.triangles[t];
             const v3 a = s.positions[tr.v[0]], b = s.positions[tr.v[1]], c = s.positions[tr.v[2]];
-            area += 0.5 * static_cast<double>(rectsample::length(rectsample::cross(b - a, c - a)));
-            extent = std::max({extent, double(rectsample::length(b - a)), double(rectsample::length(c - a))});
+            area += 0.5 * triangle_normal(a, b, c).twice_area;
+            extent = std::max({extent, point_distance(a, b), point_distance(a, c)});
         }
-        if (!(area > 1e-12 * std::max(1.0, extent * extent)))
+        // relative to the primitive's own size (collinear or coincident corners), not in scene
+        // units: a light of a millionth of a unit is a light
+        if (!(area > 1e-12 * extent * extent) || !(area > 0))
             throw scene_error(label + ": emissive geometry has zero area");
         if (tri_count != 2) {
             planar_pieces(label, first_tri, tri_count, material_index, extent);
@@ -668,10 +678,9 @@ struct loader {
         for (size_t k = 0; k < tri_count; ++k) {
             const auto& tr = s.triangles[first_tri + k];
             const v3 a = s.positions[tr.v[0]], b = s.positions[tr.v[1]], c = s.positions[tr.v[2]];
-            const v3 n = rectsample::cross(b - a, c - a);
-            const float ln = rectsample::length(n);
-            flat[k] = !(double(ln) > 1e-12 * extent * extent);
-            normal[k] = flat[k] ? v3{0.f, 0.f, 0.f} : n / ln;
+            const triangle_frame f = triangle_normal(a, b, c);
+            flat[k] = !(f.twice_area > 1e-12 * extent * extent);
+            normal[k] = flat[k] ? v3{0.f, 0.f, 0.f} : f.n;
             if (flat[k]) continue;
             for (int e = 0; e < 3; ++e) at[representative(tr.v[e])].push_back(k);
         }

@@ -3,6 +3,7 @@
 
 #include <rectsample/rect.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,26 @@ inline v3 vmin3(const v3& a, const v3& b) { return {std::min(a.x, b.x), std::min
 inline v3 vmax3(const v3& a, const v3& b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
 inline float max_comp(const v3& a) { return std::max(a.x, std::max(a.y, a.z)); }
 inline bool is_black(const v3& a) { return !(a.x > 0.f) && !(a.y > 0.f) && !(a.z > 0.f); }
+
+/// Unit normal (counter-clockwise front) and twice the area of the triangle (a, b, c), in double:
+/// in float the squared cross product overflows for triangles of ~5e9 units and underflows below
+/// ~1e-10, and a scene's units are the author's choice. A degenerate triangle gives n = 0.
+struct triangle_frame {
+    v3 n;
+    double twice_area;
+};
+inline triangle_frame triangle_normal(const v3& a, const v3& b, const v3& c) {
+    using d3 = rectsample::vec3<double>;
+    const d3 A = rectsample::vec_cast<double>(a);
+    const d3 x = rectsample::cross(rectsample::vec_cast<double>(b) - A, rectsample::vec_cast<double>(c) - A);
+    const double l = rectsample::length(x);
+    if (!(l > 0) || !std::isfinite(l)) return {v3{0.f, 0.f, 0.f}, 0.0};
+    return {rectsample::vec_cast<float>(x / l), l};
+}
+/// |b - a| in double (no overflow or underflow of the squares for any float positions).
+inline double point_distance(const v3& a, const v3& b) {
+    return rectsample::length(rectsample::vec_cast<double>(b) - rectsample::vec_cast<double>(a));
+}
 
 /// Any input the renderer refuses: the message names the file part at fault.
 struct scene_error : std::runtime_error {

@@ -97,7 +97,8 @@ public:
         const T omega = lit<T>(6.28318530717958647693L) * k_ / (e * (e + dc));  // eq. 2, cancellation-free
         const T disk = oblique_ ? omega * v_.f.h / dc : omega;
         const T d = r.ls.distance;
-        const T area_w = cell_area_ * v_.f.h / (d * d * d);  // sec. 3.4: |B_k| cos theta' / d^2
+        const T id = lit<T>(1) / d;  // sec. 3.4: |B_k| cos theta' / d^2, as dimensionless factors
+        const T area_w = (cell_area_ * id * id) * (v_.f.h * id);
         r.weight = detail::as_sel<T>(r.ls.valid, detail::as_sel<T>(taylor_, area_w, disk), lit<T>(0));
         r.weight = detail::as_sel<T>(isfinite(r.weight), r.weight, lit<T>(0));
         return r;
@@ -133,7 +134,7 @@ private:
         light_sample<T> r;
         v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
         const T d = r.distance;
-        r.pdf = d * d * d * inv_area_ * inv_h_;
+        r.pdf = (d * d * inv_area_) * (d * inv_h_);  // (d^2 / A) (d / h): in range for any scale
         r.uv = {a / v_.lx, b / v_.ly};
         r.valid = ok;
         return detail::sanitize(r);

@@ -75,7 +75,9 @@ public:
         light_sample<T> r;
         const T a = u.x * v_.lx, b = u.y * v_.ly;
         v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
-        r.pdf = r.distance * r.distance * r.distance * inv_area_ / v_.f.h;
+        // as (d^2 / A) (d / h): dimensionless factors (d^3 alone overflows float for lights
+        // ~1e13 away and loses its digits below ~1e-13)
+        r.pdf = (r.distance * r.distance * inv_area_) * (r.distance / v_.f.h);
         r.uv = u;
         r.valid = v_.f.valid;
         return detail::sanitize(r);

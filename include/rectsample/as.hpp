@@ -16,6 +16,7 @@
 #include "area.hpp"
 #include "detail/as_hit.hpp"
 #include "detail/as_math.hpp"
+#include "detail/power_of_two.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
 
@@ -60,7 +61,10 @@ struct as_axis {
     T phi_f;        ///< angle from the x0 end to the foot: below it the map is anchored at x0, above at x1
     T inv_len;
     mask_t<T> uniform;     ///< fallback: uniform in this dimension (density 1 / len)
-    T alpha, beta, gamma;  ///< the regime's density as alpha / (beta + gamma x^2): no select in pdf()
+    /// The regime's density as alpha / (beta + gamma x^2), no select in pdf(), in units of the
+    /// setup's scale (as_setup::k: lengths times k, the density divided by k), so that its
+    /// products stay in range for lights of any size and distance.
+    T alpha, beta, gamma;
 };
 
 /// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
@@ -68,7 +72,7 @@ struct as_axis {
 template <class T>
 RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D,
                                              const T& theta, const T& phi_f, const mask_t<T>& force_uniform,
-                                             const as_params& prm) {
+                                             const T& k, const as_params& prm) {
     as_axis<T> A;
     A.x0 = x0;
     A.x1 = x1;
@@ -87,9 +91,10 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
     // theta is finite and > 0 here unless D or the interval is degenerate
     const mask_t<T> bad_theta = !as_and<mask_t<T>>(A.theta > lit<T>(0), A.theta < lit<T>(4));
     A.uniform = as_or<mask_t<T>>(as_or<mask_t<T>>(force_uniform, flat), as_or<mask_t<T>>(spike, bad_theta));
-    // equiangular D / (D^2 Theta + Theta x^2); uniform 1 / (len + 0 x^2)
-    A.alpha = as_sel<T>(A.uniform, lit<T>(1), D);
-    A.beta = as_sel<T>(A.uniform, len, D * D * A.theta);
+    // equiangular D / (D^2 Theta + Theta x^2); uniform 1 / (len + 0 x^2); lengths scaled by k
+    const T Dk = D * k;
+    A.alpha = as_sel<T>(A.uniform, lit<T>(1), Dk);
+    A.beta = as_sel<T>(A.uniform, len * k, Dk * Dk * A.theta);
     A.gamma = as_sel<T>(A.uniform, lit<T>(0), A.theta);
     return A;
 }
@@ -168,14 +173,15 @@ RECTSAMPLE_AS_INLINE T as_width(const as_axis<T>& A, const T& xlo, const T& xhi,
 
 /// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W),
 /// as num / den so that the two dimensions and the solid-angle factor share one division:
-/// equiangular D / ((D^2 + x^2) Theta), uniform 1 / len.
+/// equiangular D / ((D^2 + x^2) Theta), uniform 1 / len; x in the setup's scale (times k).
 template <class T>
 RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, T& den) {
     num = A.alpha;
     den = A.beta + A.gamma * (x * x);
 }
 
-/// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division.
+/// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division; x, y, t, h in the
+/// setup's scale (times k: the pdf is scale-invariant, the products of five lengths are not).
 template <class T>
 RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
                               const T& h) {
@@ -239,6 +245,9 @@ struct as_setup {
     rect_view<T> v;
     as_axis<T> ax, ay;
     T h_safe;  ///< h where valid, 1 elsewhere (no division by zero)
+    T inv_h;   ///< 1 / h_safe
+    T k;       ///< power of two near 1 / (largest extent of the frame): the densities' scale
+    T h_k;     ///< h_safe * k
 
     RECTSAMPLE_AS_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm) : v(light, p) {
         const T h = v.f.h;
@@ -261,9 +270,9 @@ struct as_setup {
             const T ycw = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
             const T cx = sqrt(ycw * ycw + hh), cy = sqrt(xcw * xcw + hh);
             if (prm.near_lines > 0) {
-                const T k = lit<T>(prm.near_lines);
-                dx = detail::as_min(cx, k * dx);
-                dy = detail::as_min(cy, k * dy);
+                const T kn = lit<T>(prm.near_lines);
+                dx = detail::as_min(cx, kn * dx);
+                dy = detail::as_min(cy, kn * dy);
             } else {
                 dx = cx;
                 dy = cy;
@@ -277,9 +286,14 @@ struct as_setup {
         // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1), accurate for every Theta in (0, pi); phi_f = atan(-x0 / D)
         T tx, ty, fx, fy;
         angles(dx, v.f.x0, v.f.x1, light.lx, dy, v.f.y0, v.f.y1, light.ly, tx, fx, ty, fy);
-        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, taylor, prm);
-        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, taylor, prm);
+        // (exact: a power of two; from the frame, finite where valid)
+        const T m = as_max(as_max(as_max(abs(v.f.x0), abs(v.f.x1)), as_max(abs(v.f.y0), abs(v.f.y1))), h);
+        k = inverse_power_of_two(m);
+        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, taylor, k, prm);
+        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, taylor, k, prm);
         h_safe = detail::as_sel<T>(v.f.valid, h, lit<T>(1));
+        h_k = h_safe * k;
+        inv_h = lit<T>(1) / h_safe;
     }
 
     /// The four setup angles (memo sec. 3.2's Theta and Gamma, and the anchor switches).
@@ -331,8 +345,8 @@ public:
         detail::as_map2(s_.ax, s_.ay, u, x, a, y, b);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
-        const T d = r.distance;
-        r.pdf = detail::as_pdf(s_.ax, s_.ay, x, y, d, s_.h_safe);
+        const T k = s_.k;
+        r.pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, r.distance * k, s_.h_k);
         r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
         r.valid = s_.v.f.valid;
         return detail::sanitize(r);
@@ -343,8 +357,8 @@ public:
         const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         T x, y;
         s_.hit_xy(h, wi, x, y);
-        const T t = h.t;
-        const T pdf = detail::as_pdf(s_.ax, s_.ay, x, y, t, s_.h_safe);
+        const T k = s_.k;
+        const T pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, h.t * k, s_.h_k);
         // pdf > 0 && pdf < inf (false for NaN)
         const mask ok = detail::as_and<mask>(
             h.inside,
@@ -441,7 +455,7 @@ public:
         for (int i = 0; i < nx_; ++i) {
             const cell cx{ex[idx(i)], ea[idx(i)],
                           detail::as_width(s_.ax, ex[idx(i)], ex[idx(i + 1)], ea[idx(i)], ea[idx(i + 1)])};
-            const T kx = lit<T>(1) / (s_.h_safe * cx.w * ntx_);
+            const T kx = lit<T>(1) / (cx.w * ntx_);
             for (int j = 0; j < ny_; ++j) {
                 const vec2<T> xi = next();
                 const cell cyj{ey[idx(j)], eb[idx(j)], wy[idx(j)]};
@@ -456,8 +470,8 @@ public:
         T x, y, a, b, i, j;
         cell cx, cy;
         locate(h, wi, x, y, a, b, i, j, cx, cy);
-        const T t = h.t;
-        const T pdf = t * t * t / (s_.h_safe * (cx.w * ntx_) * (cy.w * nty_));
+        const T t = h.t;  // (t^2 / (Lx Ly N)) (t / h): dimensionless factors, in range for any scale
+        const T pdf = t * t / ((cx.w * ntx_) * (cy.w * nty_)) * (t * s_.inv_h);
         return detail::as_sel<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
     }
 
@@ -517,12 +531,13 @@ private:
 
     light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
         const cell cx = edges(s_.ax, i, ntx_), cy = edges(s_.ay, j, nty_);
-        const T k = lit<T>(1) / (s_.h_safe * (cx.w * ntx_) * (cy.w * nty_));
+        const T k = lit<T>(1) / ((cx.w * ntx_) * (cy.w * nty_));
         const mask ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
         return finish(cx, cy, xi, k, ok);
     }
 
-    /// The point at jitter xi in the cell; pdf = d^3 * k with k = 1 / (h Lx Ly N).
+    /// The point at jitter xi in the cell; pdf = d^3 / (h Lx Ly N) = (d^2 k) (d / h) with
+    /// k = 1 / (Lx Ly N): dimensionless factors (d^3 alone overflows float ~1e13 away).
     light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
         const T x = detail::as_clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1),
                 y = detail::as_clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
@@ -531,7 +546,7 @@ private:
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;
-        r.pdf = d * d * d * k;
+        r.pdf = (d * d * k) * (d * s_.inv_h);
         r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
         r.valid = ok;
         return detail::sanitize(r);

@@ -24,6 +24,7 @@
 #include "detail/pack4.hpp"
 #include "detail/pack8.hpp"
 #include "detail/pack_twin.hpp"
+#include "detail/power_of_two.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -84,46 +85,6 @@ template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_sub(const sin_cos<T>& a, c
 template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
     return {select<T>(m, a.s, b.s), select<T>(m, a.c, b.c)};
 }
-/// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits;
-/// packets fall back to 1/m.
-template <class T> RECTSAMPLE_SR_INLINE T inverse_power_of_two(const T& m) {
-    if constexpr (std::is_same<T, float>::value) {
-        std::uint32_t bits;
-        std::memcpy(&bits, &m, sizeof bits);
-        std::uint32_t e = (bits >> 23) & 0xffu;
-        e = e > 253u ? 253u : e;
-        const std::uint32_t kb = (254u - e) << 23;
-        float k;
-        std::memcpy(&k, &kb, sizeof k);
-        return k;
-    } else if constexpr (std::is_same<T, double>::value) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &m, sizeof bits);
-        std::uint64_t e = (bits >> 52) & 0x7ffu;
-        e = e > 2045u ? 2045u : e;
-        const std::uint64_t kb = (2046u - e) << 52;
-        double k;
-        std::memcpy(&k, &kb, sizeof k);
-        return k;
-    }
-#ifdef RECTSAMPLE_HAS_PACK4
-    else if constexpr (std::is_same<T, f4>::value) {
-        return inverse_power_of_two_f4(m);
-    }
-#endif
-#ifdef RECTSAMPLE_HAS_PACK8
-    else if constexpr (std::is_same<T, f8>::value) {
-        return inverse_power_of_two_f8(m);
-    }
-#endif
-    else if constexpr (is_twin<T>::value) {
-        return T{inverse_power_of_two(m.a), inverse_power_of_two(m.b)};
-    }
-    else {
-        return lit<T>(1) / m;
-    }
-}
-
 /// The exact power-of-two rescaling of a setup whose largest length is m: inverse_power_of_two(m)
 /// where products up to degree 12 of such lengths could leave the range of T (m outside
 /// [2^-8, 2^8]), else 1. Exact either way, so it changes no result; the common case skips it

@@ -297,6 +297,19 @@ def main():
     write("plane_emissive_ortho.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
                                            ("light", light[0], light[1], emitter(10.0))], cam, ortho))
 
+    # plane_emissive.gltf in other units: every node (camera included) under a root scaled by k;
+    # radiance does not depend on units, so the image must not either
+    def scaled(k):
+        def add(d):
+            roots = d["scenes"][0]["nodes"]
+            d["nodes"].append({"name": "units", "children": roots, "scale": [k, k, k]})
+            d["scenes"][0]["nodes"] = [len(d["nodes"]) - 1]
+        return add
+    for label, k in (("1e10", 1e10), ("1e-10", 1e-10)):
+        write("plane_emissive_scaled_%s.gltf" % label, doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                                            ("light", light[0], light[1], emitter(10.0))], cam,
+                                                           scaled(k)))
+
     # glTF alphaMode: a screen between the light and the plane, its left half cut out by a 2x1 RGBA
     # texture (alpha 0 | 255, NEAREST) under MASK, against the screen's right half alone; BLEND
     # with a factor alpha of 0 (no screen) and of 1 (an opaque screen); and 0.5 (coverage)

@@ -185,3 +185,14 @@ rsr_fail_test(unknown_method "--method bogus: unknown method" "${_rsr_data}/plan
 rsr_fail_test(bad_number "--spp: expected an integer" "${_rsr_data}/plane_emissive.gltf" --spp 0)
 rsr_fail_test(camera_out_of_range "--camera 3: the scene has 1 camera" "${_rsr_data}/plane_emissive.gltf" --camera 3)
 rsr_fail_test(output_not_exr "must end in .exr" NO_OUTPUT "${_rsr_data}/plane_emissive.gltf" -o "${_rsr_dir}/x.png")
+
+# --- units: plane_emissive.gltf under a root node scaled by 1e10 and 1e-10 renders the same image
+#     (same seed, every value within 1e-5 relative; measured: 7e-7 at worst). Before 2026-12-17
+#     the float cross products of the triangle normals overflowed at 1e10 (a black image) and
+#     as-progressive's densities left the range of float beyond 1e7 and below 1e-8
+foreach(_m sr sr-cos as as-progressive aa area)
+  foreach(_k 1e10 1e-10)
+    rsr_pair_test(units.${_m}.${_k} "${_rsr_data}/plane_emissive_scaled_${_k}.gltf" "${_rsr_data}/plane_emissive.gltf"
+                  close "${_px};--method;${_m}" "${_px};--method;${_m}")
+  endforeach()
+endforeach()
