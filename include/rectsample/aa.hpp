@@ -134,7 +134,7 @@ private:
         light_sample<T> r;
         v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
         const T d = r.distance;
-        r.pdf = (d * d * inv_area_) * (d * inv_h_);  // (d^2 / A) (d / h): in range for any scale
+        r.pdf = (d * (d * inv_area_)) * (d * inv_h_);  // (d^2 / A) (d / h): in range for any scale
         r.uv = {a / v_.lx, b / v_.ly};
         r.valid = ok;
         return detail::sanitize(r);

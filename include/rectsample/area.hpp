@@ -5,6 +5,7 @@
 // sec. 4.5.3, eq. 4.13). pdf(direction): ray/plane intersection. invert: the hit's uv.
 #pragma once
 
+#include "detail/power_of_two.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
 
@@ -34,7 +35,19 @@ struct rect_view {
         point = s + ux * a + uy * b;
         const T d2 = x * x + y * y + f.h * f.h;
         dist = sqrt(d2);
-        const T inv = lit<T>(1) / dist;
+        T inv = lit<T>(1) / dist;
+        // squares of lengths below ~sqrt(min normal / eps^2) (1e-12 in float) lose their digits:
+        // there the distance from the coordinates scaled by a power of two (rare: a branch)
+        using S = scalar_t<T>;
+        const T small = lit<T>(std::numeric_limits<S>::min() / (std::numeric_limits<S>::epsilon() * std::numeric_limits<S>::epsilon()));
+        const mask_t<T> tiny = d2 < small;
+        if (any_of<T>(tiny)) {
+            const T k = inverse_power_of_two(vmax(vmax(abs(x), abs(y)), f.h));
+            const T xs = x * k, ys = y * k, hs = f.h * k;
+            const T ds = sqrt(xs * xs + ys * ys + hs * hs);
+            dist = select<T>(tiny, ds / k, dist);
+            inv = select<T>(tiny, k / ds, inv);
+        }
         wi = (ux * x + uy * y - f.nf * f.h) * inv;
     }
 
@@ -76,8 +89,8 @@ public:
         const T a = u.x * v_.lx, b = u.y * v_.ly;
         v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
         // as (d^2 / A) (d / h): dimensionless factors (d^3 alone overflows float for lights
-        // ~1e13 away and loses its digits below ~1e-13)
-        r.pdf = (r.distance * r.distance * inv_area_) * (r.distance / v_.f.h);
+        // ~1e13 away and loses its digits below ~1e-13), d (d / A) so that no product is denormal
+        r.pdf = (r.distance * (r.distance * inv_area_)) * (r.distance / v_.f.h);
         r.uv = u;
         r.valid = v_.f.valid;
         return detail::sanitize(r);

@@ -546,7 +546,7 @@ private:
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;
-        r.pdf = (d * d * k) * (d * s_.inv_h);
+        r.pdf = (d * (d * k)) * (d * s_.inv_h);
         r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
         r.valid = ok;
         return detail::sanitize(r);
