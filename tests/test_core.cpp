@@ -3,12 +3,15 @@
 
 #include <rectsample/analytic.hpp>
 #include <rectsample/area.hpp>
+#include <rectsample/detail/blend.hpp>
 #include <rectsample/stratify.hpp>
 #include <rectsample/testing/quadrature.hpp>
 #include <rectsample/testing/rng.hpp>
 #include <rectsample/testing/stress_bank.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <iostream>
 
 using namespace rectsample;
@@ -161,4 +164,29 @@ TEST_CASE("stratified driver visits every stratum once", "[stratify]") {
         for (int c : row) REQUIRE(c == 1);
     REQUIRE(wsum == Approx(1.0));
     REQUIRE(stratum(3, 2, 4, 3, vec2<float>{0.99999999f, 0.99999999f}).x < 1.0f);
+}
+
+TEST_CASE("branch-free blends choose exactly as select, NaN and signed zeros included", "[value]") {
+    using rectsample::detail::blend_mask;
+    using rectsample::detail::blend_max;
+    auto same_bits = [](auto a, auto b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+    auto check = [&](auto zero) {
+        using T = decltype(zero);
+        const T inf = std::numeric_limits<T>::infinity(), nan = std::numeric_limits<T>::quiet_NaN();
+        const T values[] = {T(0), -T(0), T(1), T(-2.5), T(1e-30), -T(1e30), inf, -inf, nan,
+                            std::numeric_limits<T>::denorm_min(), std::numeric_limits<T>::max()};
+        int cases = 0;
+        for (T a : values)
+            for (T b : values) {
+                const T x = T(3), y = -T(7);
+                CHECK(same_bits(blend_mask<T>::less(a, b)(x, y), rectsample::select<T>(a < b, x, y)));
+                CHECK(same_bits(blend_mask<T>::less_equal(a, b)(x, y), rectsample::select<T>(a <= b, x, y)));
+                CHECK(same_bits(blend_mask<T>::from(a < b)(a, b), rectsample::select<T>(a < b, a, b)));
+                CHECK(same_bits(blend_max(a, b), rectsample::vmax(a, b)));
+                ++cases;
+            }
+        return cases;
+    };
+    CHECK(check(0.0f) == 121);
+    CHECK(check(0.0) == 121);
 }

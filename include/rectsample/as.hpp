@@ -16,6 +16,7 @@
 #include "area.hpp"
 #include "detail/as_hit.hpp"
 #include "detail/as_math.hpp"
+#include "detail/blend.hpp"
 #include "detail/power_of_two.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
@@ -103,20 +104,20 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
 template <class T>
 struct as_map_step {
     T num_x, num_a, q;
-    mask_t<T> left;
+    blend_mask<T> left;  ///< anchored at x0 (follows u: chosen without a branch, detail/blend.hpp)
 };
 
 template <class T>
 RECTSAMPLE_AS_INLINE as_map_step<T> as_axis_map_begin(const as_axis<T>& A, const T& u) {
     const T w = u * A.theta;
     as_map_step<T> m;
-    m.left = w <= A.phi_f;
-    const T ang = detail::as_sel<T>(m.left, w, (lit<T>(1) - u) * A.theta);
+    m.left = blend_mask<T>::less_equal(w, A.phi_f);
+    const T ang = m.left(w, (lit<T>(1) - u) * A.theta);
     T s, c;
     as_sincos(ang, s, c);
-    const T e = detail::as_sel<T>(m.left, A.x0, A.x1);
-    const T g = detail::as_sel<T>(m.left, A.D, -A.D);
-    const T k = detail::as_sel<T>(m.left, A.x0, -A.x1);
+    const T e = m.left(A.x0, A.x1);
+    const T g = m.left(A.D, -A.D);
+    const T k = m.left(A.x0, -A.x1);
     m.q = detail::as_sel<T>(A.uniform, lit<T>(1), A.D * c - k * s);
     m.num_x = A.D * (e * c + g * s);
     m.num_a = (A.D * A.D + e * e) * s;  // distance from the anchor end, times q
@@ -128,7 +129,7 @@ RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const
                                           T& x, T& a) {
     const T xe = m.num_x * inv_q;
     const T de = m.num_a * inv_q;
-    const T ae = detail::as_sel<T>(m.left, de, A.len - de);
+    const T ae = m.left(de, A.len - de);
     const T xu = A.x0 + u * A.len;
     T xr = detail::as_clamp(detail::as_sel<T>(A.uniform, xu, xe), A.x0, A.x1);
     xr = detail::as_sel<T>(u <= lit<T>(0), A.x0, detail::as_sel<T>(u >= lit<T>(1), A.x1, xr));
@@ -257,8 +258,9 @@ struct as_setup {
         T xc = (v.f.x0 + v.f.x1) * lit<T>(0.5), yc = (v.f.y0 + v.f.y1) * lit<T>(0.5);
         // nearest lines: the line of the light parallel to each edge that is closest to the foot
         // |clamp(0, y0, y1)|, branch-free (y0 < y1)
-        const T yn = detail::as_max(detail::as_max(v.f.y0, -v.f.y1), lit<T>(0));
-        const T xn = detail::as_max(detail::as_max(v.f.x0, -v.f.x1), lit<T>(0));
+        // (which side follows the configuration: maxss, no branch; detail/blend.hpp)
+        const T yn = detail::blend_max(detail::blend_max(v.f.y0, -v.f.y1), lit<T>(0));
+        const T xn = detail::blend_max(detail::blend_max(v.f.x0, -v.f.x1), lit<T>(0));
         T dx = sqrt(yn * yn + hh), dy = sqrt(xn * xn + hh);
         if (!(prm.near_lines == 1.0)) {
             using VT = value_traits<T>;

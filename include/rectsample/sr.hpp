@@ -20,6 +20,7 @@
 #pragma once
 
 #include "area.hpp"
+#include "detail/blend.hpp"
 #include "detail/fast_trig.hpp"
 #include "detail/pack4.hpp"
 #include "detail/pack8.hpp"
@@ -228,8 +229,9 @@ private:
         lx_ = lxo_ * k_;
         ly_ = lyo_ * k_;
         flip_ = (ya + yb) < zero;  // mirror y so that y1 >= |y0| (the map is symmetric)
-        y0_ = select<T>(flip_, -yb, ya) * k_;
-        y1_ = select<T>(flip_, -ya, yb) * k_;
+        flip_b_ = detail::blend_mask<T>::less(ya + yb, zero);  // (the same, for choices without a branch)
+        y0_ = flip_b_(-yb, ya) * k_;
+        y1_ = flip_b_(-ya, yb) * k_;
         y0o_ = ya * k_;
         h_ = h;
         x0_ = x0;
@@ -258,11 +260,14 @@ private:
         M small = M(false);
         if constexpr (detail::is_float_lane<T>) {
             small = vs <= vc;  // (false for NaN; s = c = 0 gives NaN below, i.e. Omega = 0)
-            inv_omega = detail::inv_twice_atan01(vs / vc, vc / vs);
-        }
-        if (map || !all_of<T>(small)) {
+            const T q = vs / vc, iq = vc / vs;  // (shared by both kernels)
+            inv_omega = detail::inv_twice_atan01(q, iq);
+            const bool all_small = all_of<T>(small);
+            if (map || !all_small) omega_ = lit<T>(2) * detail::atan2_upper_quotients(vs, vc, q, iq);
+            if (!all_small) inv_omega = select<T>(small, inv_omega, one / omega_);  // (Omega = 0 gives inf)
+        } else {
             omega_ = lit<T>(2) * detail::atan2_upper(vs, vc);
-            inv_omega = select<T>(small, inv_omega, one / omega_);  // (Omega = 0 gives inf)
+            inv_omega = one / omega_;
         }
         // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
         const T xcs = xc * k_, ycs = yc * k_;
@@ -332,6 +337,7 @@ public:
         : v_(bcast_view(o.v_)), fixes_(o.fixes_) {
         using detail::bcast;
         valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
+        flip_b_ = detail::blend_mask<T>::from(flip_);
         taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
         x0_ = bcast<T>(o.x0_), x1_ = bcast<T>(o.x1_), y0_ = bcast<T>(o.y0_), y1_ = bcast<T>(o.y1_);
         h_ = bcast<T>(o.h_), h2_ = bcast<T>(o.h2_), lx_ = bcast<T>(o.lx_), ly_ = bcast<T>(o.ly_);
@@ -737,6 +743,7 @@ private:
     detail::rect_view<T> v_;
     bool fixes_;
     mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
+    detail::blend_mask<T> flip_b_{};
     T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
     T r00_{}, r01_{}, r10_{}, r11_{};
     T a0_{}, c0_{}, a1_{}, c1_{}, ilx_{}, ily_{};

@@ -77,6 +77,11 @@ RECTSAMPLE_SR_INLINE sin_cos<T> sincos_quadrant(const T& w) {
     }
 }
 
+/// atan(t) for t in [0, 1] by its polynomial, folded to the angle in [0, pi] of the point (c, s),
+/// s >= 0, whose ratio min(|s|, |c|) / max(|s|, |c|) is t (steep: |s| > |c|). Float lanes only.
+template <class T>
+RECTSAMPLE_SR_INLINE T atan_fold(const T& t, const mask_t<T>& steep, const T& c);
+
 /// atan2(s, c) for s >= 0: the angle in [0, pi].
 template <class T>
 RECTSAMPLE_SR_INLINE T atan2_upper(const T& s, const T& c) {
@@ -84,7 +89,26 @@ RECTSAMPLE_SR_INLINE T atan2_upper(const T& s, const T& c) {
         const T as = abs(s), ac = abs(c);
         const mask_t<T> steep = as > ac;
         const T num = select<T>(steep, ac, as), den = select<T>(steep, as, ac);
-        const T t = num / select<T>(den > lit<T>(0), den, lit<T>(1));
+        return atan_fold(num / select<T>(den > lit<T>(0), den, lit<T>(1)), steep, c);
+    } else {
+        return atan2(s, c);
+    }
+}
+
+/// atan2_upper(s, c) given q = s / c and iq = c / s (the same divisions the caller makes for
+/// inv_twice_atan01): no division of its own, the same result. Float lanes only.
+template <class T>
+RECTSAMPLE_SR_INLINE T atan2_upper_quotients(const T& s, const T& c, const T& q, const T& iq) {
+    const T as = abs(s), ac = abs(c);
+    const mask_t<T> steep = as > ac;
+    // |s| / |c| or |c| / |s| (s = c = 0: 0, as atan2_upper)
+    const T t = select<T>(steep, abs(iq), select<T>(ac > lit<T>(0), abs(q), lit<T>(0)));
+    return atan_fold(t, steep, c);
+}
+
+template <class T>
+RECTSAMPLE_SR_INLINE T atan_fold(const T& t, const mask_t<T>& steep, const T& c) {
+    {
         const T z = t * t, z2 = z * z, z4 = z2 * z2;
         const T p01 = lit<T>(0.9999999114438097L) + lit<T>(-0.33332093851154876L) * z;
         const T p23 = lit<T>(0.19971381339427896L) + lit<T>(-0.1402946143862437L) * z;
@@ -95,8 +119,6 @@ RECTSAMPLE_SR_INLINE T atan2_upper(const T& s, const T& c) {
         const T half_pi = lit<T>(1.57079632679489661923L), pi = lit<T>(3.14159265358979323846L);
         r = select<T>(steep, half_pi - r, r);
         return select<T>(c < lit<T>(0), pi - r, r);
-    } else {
-        return atan2(s, c);
     }
 }
 

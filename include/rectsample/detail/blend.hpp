@@ -1,0 +1,83 @@
+// rectsample/detail/blend.hpp - branch-free choices for conditions a branch predictor cannot learn.
+//
+// For a plain float or double, select(m, a, b) is `m ? a : b`, which g++ compiles to a jump
+// (it keeps x86's scalar floating-point selects as branches). That is right for the regime
+// tests (almost always the same way, and the branch skips work), and usually right even for a
+// choice that follows the data: a predicted-wrong jump costs ~20 cycles, but a blend puts a
+// comparison and a blend on the dependency chain of every call. Where a choice follows the
+// configuration and sits early on the chain, the blend wins (measured with benchmarks/ab: SR's
+// mirror test y0 + y1 < 0 in the setup, SR pdf 39.3 -> 36.2 ns; AS's anchor side, as-progressive
+// sample1 81.2 -> 76.8 ns); elsewhere it lost (SR's u < 1/2, edge_den's sides: +3 to +10 ns), so
+// it is used only where measured. `blend_mask` / `blend_max` make the choice in the
+// floating-point registers (SSE compare and blend, or maxss), never a jump; packets and other
+// scalars use their own mask and select. The result is the same value either way.
+#pragma once
+
+#include "../value.hpp"
+
+#include <type_traits>
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define RECTSAMPLE_HAS_SSE_BLEND 1
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
+#endif
+
+namespace rectsample {
+namespace detail {
+
+/// The mask of a data-dependent comparison (a < b, a <= b), kept where blend() can use it without a branch.
+template <class T, class = void>
+struct blend_mask {
+    mask_t<T> m;
+    static blend_mask less(const T& a, const T& b) { return {a < b}; }
+    static blend_mask less_equal(const T& a, const T& b) { return {a <= b}; }
+    static blend_mask from(const mask_t<T>& m) { return {m}; }
+    T operator()(const T& a, const T& b) const { return select<T>(m, a, b); }  ///< m ? a : b
+};
+
+#ifdef RECTSAMPLE_HAS_SSE_BLEND
+template <>
+struct blend_mask<float> {
+    __m128 m;
+    static blend_mask less(float a, float b) { return {_mm_cmplt_ss(_mm_set_ss(a), _mm_set_ss(b))}; }
+    static blend_mask less_equal(float a, float b) { return {_mm_cmple_ss(_mm_set_ss(a), _mm_set_ss(b))}; }
+    static blend_mask from(bool m) { return {_mm_castsi128_ps(_mm_cvtsi32_si128(-static_cast<int>(m)))}; }
+    float operator()(float a, float b) const {
+#if defined(__SSE4_1__)
+        return _mm_cvtss_f32(_mm_blendv_ps(_mm_set_ss(b), _mm_set_ss(a), m));
+#else
+        return _mm_cvtss_f32(_mm_or_ps(_mm_and_ps(m, _mm_set_ss(a)), _mm_andnot_ps(m, _mm_set_ss(b))));
+#endif
+    }
+};
+template <>
+struct blend_mask<double> {
+    __m128d m;
+    static blend_mask less(double a, double b) { return {_mm_cmplt_sd(_mm_set_sd(a), _mm_set_sd(b))}; }
+    static blend_mask less_equal(double a, double b) { return {_mm_cmple_sd(_mm_set_sd(a), _mm_set_sd(b))}; }
+    static blend_mask from(bool m) { return {_mm_castsi128_pd(_mm_set1_epi64x(-static_cast<long long>(m)))}; }
+    double operator()(double a, double b) const {
+#if defined(__SSE4_1__)
+        return _mm_cvtsd_f64(_mm_blendv_pd(_mm_set_sd(b), _mm_set_sd(a), m));
+#else
+        return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, _mm_set_sd(a)), _mm_andnot_pd(m, _mm_set_sd(b))));
+#endif
+    }
+};
+#endif
+
+/// `a < b ? b : a` (value.hpp's vmax: the same result, NaN and signed zeros included) without a
+/// branch: maxss / maxsd for float and double.
+template <class T> RECTSAMPLE_INLINE T blend_max(const T& a, const T& b) {
+#ifdef RECTSAMPLE_HAS_SSE_BLEND
+    if constexpr (std::is_same<T, float>::value) return _mm_cvtss_f32(_mm_max_ss(_mm_set_ss(b), _mm_set_ss(a)));
+    else if constexpr (std::is_same<T, double>::value) return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(b), _mm_set_sd(a)));
+    else
+#endif
+    return select<T>(a < b, b, a);
+}
+
+}  // namespace detail
+}  // namespace rectsample
