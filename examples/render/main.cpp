@@ -28,7 +28,8 @@ namespace {
 const char* usage =
     "usage: rectsample-render SCENE.gltf|SCENE.glb -o OUT.exr [options]\n"
     "  --method M          area|aa|aa-memo|as|as-progressive|sr|sr-nofix|sr-cos (default area)\n"
-    "                      exact-unoccluded: analytic unshadowed direct light (test reference)\n"
+    "                      exact-unoccluded: unshadowed direct light, analytic (lambert) or by\n"
+    "                      quadrature (gltf): the test reference\n"
     "  --spp N             camera samples per pixel, jittered, box filter (default 4)\n"
     "  --light-samples N   samples per light per shading point (default 16)\n"
     "  --width W --height H  image size (default 256 x 256)\n"
@@ -36,6 +37,8 @@ const char* usage =
     "  --seed S            random seed (default 0)\n"
     "  --threads T         worker threads (default: all)\n"
     "  --mis               add one BSDF sample per shading point, balance heuristic\n"
+    "  --brdf B            lambert (default: base colour / pi) or gltf (glTF metallic-roughness:\n"
+    "                      diffuse + GGX, metallicFactor / roughnessFactor / texture)\n"
     "  --exposure EV       PNG exposure in stops (default 0)\n"
     "  --stderr-out F.exr  also write the per-pixel standard error of the estimate\n"
     "  --no-png            do not write OUT.png\n"
@@ -131,6 +134,12 @@ int main(int argc, char** argv) {
             else if (a == "--seed") opt.seed = static_cast<std::uint64_t>(parse_int(a, value(), 0, INT64_MAX));
             else if (a == "--threads") opt.threads = static_cast<int>(parse_int(a, value(), 1, 4096));
             else if (a == "--mis") opt.mis = true;
+            else if (a == "--brdf") {
+                const std::string b = value();
+                if (b == "lambert") opt.brdf = rsr::brdf_model::lambert;
+                else if (b == "gltf") opt.brdf = rsr::brdf_model::gltf;
+                else throw cli_error("--brdf: expected lambert or gltf, got '" + b + "'");
+            }
             else if (a == "--exposure") exposure = static_cast<float>(parse_double(a, value()));
             else if (a == "--stderr-out") stderr_path = value();
             else if (a == "--no-png") png = false;
@@ -175,7 +184,9 @@ int main(int argc, char** argv) {
             std::remove(probe.c_str());
         }
         const auto t_load = clock_type::now();
-        rsr::scene s = rsr::load_gltf(scene_path);
+        rsr::load_options lopt;
+        lopt.metallic_roughness = opt.brdf == rsr::brdf_model::gltf;  // (its texture only when shaded)
+        rsr::scene s = rsr::load_gltf(scene_path, lopt);
         const double load_s = std::chrono::duration<double>(clock_type::now() - t_load).count();
         if (!quiet)
             for (const auto& w : s.warnings) std::fprintf(stderr, "rectsample-render: warning: %s\n", w.c_str());
@@ -212,6 +223,7 @@ int main(int argc, char** argv) {
            << "  \"light_samples\": " << opt.light_samples << ",\n"
            << "  \"strata\": [" << st.nx << ", " << st.ny << "],\n"
            << "  \"mis\": " << (opt.mis ? "true" : "false") << ",\n"
+           << "  \"brdf\": \"" << (opt.brdf == rsr::brdf_model::gltf ? "gltf" : "lambert") << "\",\n"
            << "  \"seed\": " << opt.seed << ",\n"
            << "  \"width\": " << opt.width << ",\n"
            << "  \"height\": " << opt.height << ",\n"

@@ -175,20 +175,11 @@ struct hit_info {
     const triangle* tri;
     const material* mat;
     v3 albedo;
+    v3 wo;                             ///< unit direction back along the incoming ray
+    float metallic = 0.f, roughness = 1.f;  ///< --brdf gltf only (factor x metallicRoughnessTexture)
     float bu, bv;  ///< barycentric coordinates of the hit (weights of the triangle's corners 1 and 2)
     bool front;    ///< the ray hit the triangle's front face (glTF counter-clockwise winding)
 };
-
-v3 cosine_hemisphere(const v3& n, v2 u) {
-    const float r = std::sqrt(u.x), phi = 2.f * pi * u.y;
-    const float x = r * std::cos(phi), y = r * std::sin(phi), z = std::sqrt(std::max(0.f, 1.f - u.x));
-    // Duff et al. 2017 branchless orthonormal basis
-    const float sign = std::copysign(1.f, n.z);
-    const float a = -1.f / (sign + n.z), b = n.x * n.y * a;
-    const v3 t{1.f + sign * n.x * n.x * a, sign * b, -sign * n.x};
-    const v3 bt{b, sign + n.y * n.y * a, -n.y};
-    return t * x + bt * y + n * z;
-}
 
 struct integrator_base {
     const scene& s;
@@ -263,6 +254,17 @@ struct integrator_base {
         if (h.mat->base_texture >= 0)
             h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(
                                          s.texcoord(tri, h.mat->base_texcoord, u, v), h.mat->base_sampler));
+        h.wo = -rectsample::normalize(dir);
+        if (opt.brdf == brdf_model::gltf) {  // metallic / roughness: factor x texture (B, G)
+            h.metallic = h.mat->metallic;
+            h.roughness = h.mat->roughness;
+            if (h.mat->mr_texture >= 0) {
+                const v3 t = s.textures[static_cast<size_t>(h.mat->mr_texture)].lookup(
+                    s.texcoord(tri, h.mat->mr_texcoord, u, v), h.mat->mr_sampler);
+                h.metallic *= t.z;
+                h.roughness *= t.y;
+            }
+        }
         return true;
     }
 
@@ -350,8 +352,10 @@ struct integrator : integrator_base {
     /// Direct lighting at h (reflected towards the camera), light sampling + optional MIS.
     v3 direct(const hit_info& h, pcg32& rng, scratch& sc, thread_stats& st) const {
         v3 acc{0.f, 0.f, 0.f};
-        if (is_black(h.albedo)) return acc;
-        const v3 f = h.albedo * (1.f / pi);  // Lambertian BRDF
+        const shading_brdf bsdf(opt.brdf, h.albedo, h.metallic, h.roughness, h.ns, h.wo);
+        if (bsdf.black()) return acc;
+        const bool lambert = opt.brdf == brdf_model::lambert;
+        const v3 f = h.albedo * (1.f / pi);  // the Lambertian BRDF (--brdf gltf: bsdf.eval per direction)
         const v3 org = h.p + h.ng * eps;
         const float n_light = float(opt.light_samples);
         sc.samplers.clear();
@@ -389,7 +393,7 @@ struct integrator : integrator_base {
                 if (!(cs > 0.f) || !(cg > 0.f)) continue;
                 float w = sc.drawn.w[q] * cs;
                 if (opt.mis) {
-                    const float pb = cs / pi, pl = n_light * ls.pdf;
+                    const float pb = lambert ? cs / pi : bsdf.pdf(ls.wi), pl = n_light * ls.pdf;
                     w *= pl / (pl + pb);
                 }
                 if (!(w > 0.f) || !std::isfinite(w)) continue;
@@ -399,7 +403,8 @@ struct integrator : integrator_base {
                 const float len = rectsample::length(d);
                 const float tfar = len - eps;
                 if (!(tfar > 0.f)) continue;
-                const v3 c = textured ? mul(f, s.light_radiance_at(L, ls.point)) * w : fl * w;
+                const v3 fs = lambert ? f : bsdf.eval(ls.wi);
+                const v3 c = textured ? mul(fs, s.light_radiance_at(L, ls.point)) * w : (lambert ? fl : mul(fs, L.radiance)) * w;
                 if (is_black(c)) continue;  // (a black texel: no shadow ray)
                 push(sc.packet, org, d / len, tfar, c, acc, st);
             }
@@ -407,15 +412,18 @@ struct integrator : integrator_base {
         }
         flush(sc.packet, acc, st);
         if (opt.mis) {
-            const v3 wi = cosine_hemisphere(h.ns, rng.uniform2());
+            v3 wi;
+            const v2 ub = rng.uniform2();
+            const bool drawn = bsdf.sample(ub, lambert ? 0.f : rng.uniform(), wi);
             const float cs = rectsample::dot(h.ns, wi);
-            if (cs > 0.f && rectsample::dot(h.ng, wi) > 0.f) {
+            if (drawn && cs > 0.f && rectsample::dot(h.ng, wi) > 0.f) {
                 ++st.bsdf_rays;
                 hit_info e;
                 if (intersect(org, wi, std::numeric_limits<float>::infinity(), e, st)) {
                     const v3 le = emitted(e);
                     if (!is_black(le)) {
-                        const float pb = cs / pi;
+                        const float pb = lambert ? cs / pi : bsdf.pdf(wi);
+                        if (!(pb > 0.f)) return acc;  // (a sampled direction has pb > 0 up to rounding)
                         float w = 1.f;
                         const int li = e.tri->light;
                         if (li >= 0 && sc.sampler_of_light[static_cast<size_t>(li)] >= 0) {
@@ -424,7 +432,7 @@ struct integrator : integrator_base {
                             st.sampling_ticks += ticks() - t0;
                             w = pb / (pb + n_light * pl);
                         }
-                        acc = acc + mul(f, le) * (w * cs / pb);
+                        acc = acc + mul(lambert ? f : bsdf.eval(wi), le) * (w * cs / pb);
                     }
                 }
             }
@@ -438,6 +446,7 @@ struct reference_integrator : integrator_base {
     using integrator_base::integrator_base;
     struct scratch {};
     v3 direct(const hit_info& h, pcg32&, scratch&, thread_stats&) const {
+        if (opt.brdf == brdf_model::gltf) return quadrature(h);
         v3 acc{0.f, 0.f, 0.f};
         for (const rect_light& L : s.lights) {
             const auto r = rectsample::rect_cast<double>(L.shape);
@@ -446,6 +455,44 @@ struct reference_integrator : integrator_base {
             acc = acc + mul(h.albedo, L.radiance) * static_cast<float>(psa / 3.14159265358979323846);
         }
         return acc;
+    }
+
+    /// --brdf gltf: no closed form; the unshadowed integral of f cos over each light by composite
+    /// Gauss-Legendre quadrature on the rectangle (8 x 8 panels of 4 x 4 nodes; on the tests' glossy and
+    /// metal planes within 1.2e-7 of 16 x 16 panels, and those within 8e-8 of 32 x 32), in double,
+    /// with the integrand of direct(): f(wo, wi) L cos theta cos theta' / d^2, zero below the
+    /// shading or geometric hemisphere and behind a one-sided light.
+    v3 quadrature(const hit_info& h) const {
+        static constexpr double x4[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+        static constexpr double w4[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+        constexpr int panels = 8;
+        const shading_brdf bsdf(opt.brdf, h.albedo, h.metallic, h.roughness, h.ns, h.wo);
+        double acc[3] = {0, 0, 0};
+        for (const rect_light& L : s.lights) {
+            const auto& r = L.shape;
+            if (!r.two_sided && !(rectsample::dot(h.p - r.s, r.n) > 0.f)) continue;
+            const double da = double(r.lx) / panels, db = double(r.ly) / panels;
+            for (int pa = 0; pa < panels; ++pa)
+                for (int ia = 0; ia < 4; ++ia)
+                    for (int pb = 0; pb < panels; ++pb)
+                        for (int ib = 0; ib < 4; ++ib) {
+                            const double a = (pa + 0.5 * (1 + x4[ia])) * da, b = (pb + 0.5 * (1 + x4[ib])) * db;
+                            const v3 x = r.s + r.ux * float(a) + r.uy * float(b);
+                            const v3 d = x - h.p;
+                            const double d2 = double(rectsample::dot(d, d));
+                            if (!(d2 > 0)) continue;
+                            const v3 wi = d * float(1 / std::sqrt(d2));
+                            const float cs = rectsample::dot(h.ns, wi), cg = rectsample::dot(h.ng, wi);
+                            const float cl = std::abs(rectsample::dot(r.n, wi));
+                            if (!(cs > 0.f) || !(cg > 0.f)) continue;
+                            const v3 f = mul(bsdf.eval(wi), L.radiance);
+                            const double g = w4[ia] * w4[ib] * 0.25 * da * db * double(cs) * double(cl) / d2;
+                            acc[0] += g * double(f.x);
+                            acc[1] += g * double(f.y);
+                            acc[2] += g * double(f.z);
+                        }
+        }
+        return {float(acc[0]), float(acc[1]), float(acc[2])};
     }
 };
 

@@ -1,6 +1,7 @@
 // rectsample-render: the direct-lighting integrator (Embree 3 + oneTBB).
 #pragma once
 
+#include "brdf.hpp"
 #include "scene.hpp"
 
 #include <cstdint>
@@ -19,6 +20,7 @@ struct render_options {
     std::uint64_t seed = 0;
     int threads = 0;         ///< 0: all
     bool mis = false;
+    brdf_model brdf = brdf_model::lambert;  ///< --brdf: lambert (default) or gltf (brdf.hpp)
     bool progress = false;   ///< draw a progress bar on stderr (after one second)
 };
 

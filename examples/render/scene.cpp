@@ -486,6 +486,19 @@ struct loader {
             if (!finite3(mat.emission) || !finite3(mat.base_color) || mat.emission.x < 0 || mat.emission.y < 0 ||
                 mat.emission.z < 0)
                 throw scene_error("material '" + mat.name + "': emission or base colour is not finite and >= 0");
+            const auto& pmr = gm.pbrMetallicRoughness;
+            mat.metallic = static_cast<float>(pmr.metallicFactor);
+            mat.roughness = static_cast<float>(pmr.roughnessFactor);
+            if (!std::isfinite(mat.metallic) || !std::isfinite(mat.roughness))
+                throw scene_error("material '" + mat.name + "': metallicFactor or roughnessFactor is not finite");
+            mat.metallic = std::max(0.f, std::min(1.f, mat.metallic));
+            mat.roughness = std::max(0.f, std::min(1.f, mat.roughness));
+            if (opt.metallic_roughness && pmr.metallicRoughnessTexture.index >= 0) {  // (linear)
+                const std::string mt = "material '" + mat.name + "' metallicRoughnessTexture";
+                mat.mr_texture = texture_for(pmr.metallicRoughnessTexture.index, mt, false);
+                mat.mr_texcoord = pmr.metallicRoughnessTexture.texCoord;
+                mat.mr_sampler = sampler_for(pmr.metallicRoughnessTexture, mat.mr_texcoord, mt);
+            }
             if (gm.normalTexture.index >= 0) {  // (linear: not decoded from sRGB)
                 const std::string nt = "material '" + mat.name + "' normalTexture";
                 mat.normal_texture = texture_for(gm.normalTexture.index, nt, false);

@@ -64,9 +64,9 @@ struct texture {
     float alpha_lookup(v2 uv, const texture_sampler& smp = {}) const;  ///< 1 without an alpha channel
 };
 
-/// glTF pbrMetallicRoughness reduced to what the renderer shades: a Lambertian
-/// diffuse of albedo base_color (x texture x COLOR_0), plus emission (emissiveFactor x strength
-/// x emissiveTexture).
+/// glTF pbrMetallicRoughness as the renderer shades it: a Lambertian diffuse of albedo
+/// base_color (x texture x COLOR_0), or under --brdf gltf the specification's metallic-roughness
+/// BRDF (brdf.hpp), plus emission (emissiveFactor x strength x emissiveTexture).
 struct material {
     std::string name;
     v3 base_color{0.8f, 0.8f, 0.8f};
@@ -87,6 +87,13 @@ struct material {
     int emissive_texcoord = 0;
     texture_sampler emissive_sampler;
     bool double_sided = false;
+    /// pbrMetallicRoughness metallicFactor, roughnessFactor (glTF defaults 1, 1) and the
+    /// metallicRoughnessTexture (linear; B = metallic, G = roughness): shaded only under
+    /// --brdf gltf, and the texture is decoded only then (load_options::metallic_roughness).
+    float metallic = 1.f, roughness = 1.f;
+    int mr_texture = -1;
+    int mr_texcoord = 0;
+    texture_sampler mr_sampler;
 };
 
 struct triangle {
@@ -156,6 +163,7 @@ struct scene {
 
 struct load_options {
     float rect_tolerance = 1e-3f;  ///< relative: planarity / closing error of a rectangle's corners
+    bool metallic_roughness = false;  ///< decode metallicRoughnessTexture (for --brdf gltf)
 };
 
 /// Load a .gltf or .glb. Throws scene_error with a clear message on any invalid input.

@@ -310,6 +310,25 @@ def main():
                                                             ("light", light[0], light[1], emitter(10.0))], cam,
                                                            scaled(k)))
 
+    # --brdf gltf (metallic-roughness): a glossy dielectric and a coloured metal under the light of
+    # plane_emissive.gltf (its reflection is in view), and the metal's factors through a 1x1
+    # metallicRoughnessTexture (G = roughness 102/255 = 0.4, B = metallic 255) with factors 1
+    def pbr(c, metallic, roughness):
+        return {"doubleSided": True, "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 1.0],
+                                                              "metallicFactor": metallic, "roughnessFactor": roughness}}
+    write("plane_glossy.gltf", doc([("plane", plane[0], plane[1], pbr([0.5, 0.7, 0.9], 0.0, 0.4)),
+                                    ("light", light[0], light[1], emitter(10.0))], cam))
+    write("plane_metal.gltf", doc([("plane", plane[0], plane[1], pbr([0.9, 0.6, 0.3], 1.0, 0.4)),
+                                   ("light", light[0], light[1], emitter(10.0))], cam))
+
+    def mr_texture(d):
+        d["images"] = [{"uri": png_rgb(1, 1, [(0, 102, 255)])}]
+        d["samplers"] = [{"magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071}]
+        d["textures"] = [{"source": 0, "sampler": 0}]
+        d["materials"][0]["pbrMetallicRoughness"]["metallicRoughnessTexture"] = {"index": 0}
+    write("plane_metal_texture.gltf", doc([("plane", plane[0], plane[1], pbr([0.9, 0.6, 0.3], 1.0, 1.0)),
+                                           ("light", light[0], light[1], emitter(10.0))], cam, mr_texture))
+
     # glTF alphaMode: a screen between the light and the plane, its left half cut out by a 2x1 RGBA
     # texture (alpha 0 | 255, NEAREST) under MASK, against the screen's right half alone; BLEND
     # with a factor alpha of 0 (no screen) and of 1 (an opaque screen); and 0.5 (coverage)

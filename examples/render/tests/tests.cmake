@@ -196,3 +196,28 @@ foreach(_m sr sr-cos as as-progressive aa area)
                   close "${_px};--method;${_m}" "${_px};--method;${_m}")
   endforeach()
 endforeach()
+
+# --- --brdf gltf (glTF 2.0 metallic-roughness, brdf.hpp): light sampling alone and with --mis's
+#     BSDF samples against the noise-free quadrature reference (exact-unoccluded under --brdf
+#     gltf: composite Gauss-Legendre, 32 x 32 nodes, within 1.2e-7 relative of 64 x 64), on a
+#     glossy dielectric and a coloured metal whose reflection of the light is in view; the
+#     metallicRoughnessTexture against the same factors; the glossy image is not the Lambertian
+#     one (a comparison that must fail); the default stays Lambertian
+set(_gltf --brdf gltf)
+foreach(_sc glossy metal)
+  foreach(_m area sr sr-cos as-progressive)
+    rsr_compare_test(gltf.${_sc}.${_m} "${_rsr_data}/plane_${_sc}.gltf" reference "${_px};${_gltf};--method;${_m}"
+                     "${_px};${_gltf};${_ref}")
+  endforeach()
+  foreach(_m area sr)
+    rsr_compare_test(gltf.${_sc}.${_m}_mis "${_rsr_data}/plane_${_sc}.gltf" reference
+                     "${_px};${_gltf};--method;${_m};--mis" "${_px};${_gltf};${_ref}")
+  endforeach()
+endforeach()
+rsr_pair_test(gltf.metallic_roughness_texture "${_rsr_data}/plane_metal_texture.gltf" "${_rsr_data}/plane_metal.gltf"
+              close "${_exact};${_gltf}" "${_exact};${_gltf}")
+rsr_pair_test(gltf.glossy_is_not_lambertian "${_rsr_data}/plane_glossy.gltf" "${_rsr_data}/plane_glossy.gltf" reference
+              "${_px};${_gltf};--method;sr" "${_px};${_ref}" PASS_REGULAR_EXPRESSION "images differ \\(reference\\)")
+rsr_pair_test(gltf.default_is_lambert "${_rsr_data}/plane_glossy.gltf" "${_rsr_data}/plane_glossy.gltf" same
+              "${_px};--method;sr" "${_px};--method;sr;--brdf;lambert")
+rsr_fail_test(unknown_brdf "--brdf: expected lambert or gltf, got 'ggx'" "${_rsr_data}/plane_glossy.gltf" --brdf ggx)
