@@ -175,7 +175,7 @@ struct hit_info {
     const triangle* tri;
     const material* mat;
     v3 albedo;
-    v3 wo;                             ///< unit direction back along the incoming ray
+    v3 wo{0.f, 0.f, 1.f};              ///< unit direction back along the incoming ray (--brdf gltf only)
     float metallic = 0.f, roughness = 1.f;  ///< --brdf gltf only (factor x metallicRoughnessTexture)
     float bu, bv;  ///< barycentric coordinates of the hit (weights of the triangle's corners 1 and 2)
     bool front;    ///< the ray hit the triangle's front face (glTF counter-clockwise winding)
@@ -254,8 +254,8 @@ struct integrator_base {
         if (h.mat->base_texture >= 0)
             h.albedo = mul(h.albedo, s.textures[static_cast<size_t>(h.mat->base_texture)].lookup(
                                          s.texcoord(tri, h.mat->base_texcoord, u, v), h.mat->base_sampler));
-        h.wo = -rectsample::normalize(dir);
-        if (opt.brdf == brdf_model::gltf) {  // metallic / roughness: factor x texture (B, G)
+        if (opt.brdf == brdf_model::gltf) {  // the view direction; metallic / roughness: factor x texture (B, G)
+            h.wo = -rectsample::normalize(dir);
             h.metallic = h.mat->metallic;
             h.roughness = h.mat->roughness;
             if (h.mat->mr_texture >= 0) {
