@@ -181,7 +181,6 @@ TEST_CASE("branch-free blends choose exactly as select, NaN and signed zeros inc
                 const T x = T(3), y = -T(7);
                 CHECK(same_bits(blend_mask<T>::less(a, b)(x, y), rectsample::select<T>(a < b, x, y)));
                 CHECK(same_bits(blend_mask<T>::less_equal(a, b)(x, y), rectsample::select<T>(a <= b, x, y)));
-                CHECK(same_bits(blend_mask<T>::from(a < b)(a, b), rectsample::select<T>(a < b, a, b)));
                 CHECK(same_bits(blend_max(a, b), rectsample::vmax(a, b)));
                 ++cases;
             }

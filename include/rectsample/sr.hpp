@@ -229,9 +229,10 @@ private:
         lx_ = lxo_ * k_;
         ly_ = lyo_ * k_;
         flip_ = (ya + yb) < zero;  // mirror y so that y1 >= |y0| (the map is symmetric)
-        flip_b_ = detail::blend_mask<T>::less(ya + yb, zero);  // (the same, for choices without a branch)
-        y0_ = flip_b_(-yb, ya) * k_;
-        y1_ = flip_b_(-ya, yb) * k_;
+        // (the same test as a blend: it follows the configuration and sits early on the setup's chain)
+        const detail::blend_mask<T> flip_b = detail::blend_mask<T>::less(ya + yb, zero);
+        y0_ = flip_b(-yb, ya) * k_;
+        y1_ = flip_b(-ya, yb) * k_;
         y0o_ = ya * k_;
         h_ = h;
         x0_ = x0;
@@ -337,7 +338,6 @@ public:
         : v_(bcast_view(o.v_)), fixes_(o.fixes_) {
         using detail::bcast;
         valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
-        flip_b_ = detail::blend_mask<T>::from(flip_);
         taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
         x0_ = bcast<T>(o.x0_), x1_ = bcast<T>(o.x1_), y0_ = bcast<T>(o.y0_), y1_ = bcast<T>(o.y1_);
         h_ = bcast<T>(o.h_), h2_ = bcast<T>(o.h2_), lx_ = bcast<T>(o.lx_), ly_ = bcast<T>(o.ly_);
@@ -743,7 +743,6 @@ private:
     detail::rect_view<T> v_;
     bool fixes_;
     mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
-    detail::blend_mask<T> flip_b_{};
     T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
     T r00_{}, r01_{}, r10_{}, r11_{};
     T a0_{}, c0_{}, a1_{}, c1_{}, ilx_{}, ily_{};

@@ -33,7 +33,6 @@ struct blend_mask {
     mask_t<T> m;
     static blend_mask less(const T& a, const T& b) { return {a < b}; }
     static blend_mask less_equal(const T& a, const T& b) { return {a <= b}; }
-    static blend_mask from(const mask_t<T>& m) { return {m}; }
     T operator()(const T& a, const T& b) const { return select<T>(m, a, b); }  ///< m ? a : b
 };
 
@@ -43,7 +42,6 @@ struct blend_mask<float> {
     __m128 m;
     static blend_mask less(float a, float b) { return {_mm_cmplt_ss(_mm_set_ss(a), _mm_set_ss(b))}; }
     static blend_mask less_equal(float a, float b) { return {_mm_cmple_ss(_mm_set_ss(a), _mm_set_ss(b))}; }
-    static blend_mask from(bool m) { return {_mm_castsi128_ps(_mm_cvtsi32_si128(-static_cast<int>(m)))}; }
     float operator()(float a, float b) const {
 #if defined(__SSE4_1__)
         return _mm_cvtss_f32(_mm_blendv_ps(_mm_set_ss(b), _mm_set_ss(a), m));
@@ -57,7 +55,6 @@ struct blend_mask<double> {
     __m128d m;
     static blend_mask less(double a, double b) { return {_mm_cmplt_sd(_mm_set_sd(a), _mm_set_sd(b))}; }
     static blend_mask less_equal(double a, double b) { return {_mm_cmple_sd(_mm_set_sd(a), _mm_set_sd(b))}; }
-    static blend_mask from(bool m) { return {_mm_castsi128_pd(_mm_set1_epi64x(-static_cast<long long>(m)))}; }
     double operator()(double a, double b) const {
 #if defined(__SSE4_1__)
         return _mm_cvtsd_f64(_mm_blendv_pd(_mm_set_sd(b), _mm_set_sd(a), m));

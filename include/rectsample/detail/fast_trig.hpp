@@ -80,7 +80,18 @@ RECTSAMPLE_SR_INLINE sin_cos<T> sincos_quadrant(const T& w) {
 /// atan(t) for t in [0, 1] by its polynomial, folded to the angle in [0, pi] of the point (c, s),
 /// s >= 0, whose ratio min(|s|, |c|) / max(|s|, |c|) is t (steep: |s| > |c|). Float lanes only.
 template <class T>
-RECTSAMPLE_SR_INLINE T atan_fold(const T& t, const mask_t<T>& steep, const T& c);
+RECTSAMPLE_SR_INLINE T atan_fold(const T& t, const mask_t<T>& steep, const T& c) {
+    const T z = t * t, z2 = z * z, z4 = z2 * z2;
+    const T p01 = lit<T>(0.9999999114438097L) + lit<T>(-0.33332093851154876L) * z;
+    const T p23 = lit<T>(0.19971381339427896L) + lit<T>(-0.1402946143862437L) * z;
+    const T p45 = lit<T>(0.09942890702557436L) + lit<T>(-0.05990682171103162L) * z;
+    const T p67 = lit<T>(0.0245587793795391L) + lit<T>(-0.004780962158604086L) * z;
+    T r = (p01 + z2 * p23) + z4 * (p45 + z2 * p67);
+    r = r * t;
+    const T half_pi = lit<T>(1.57079632679489661923L), pi = lit<T>(3.14159265358979323846L);
+    r = select<T>(steep, half_pi - r, r);
+    return select<T>(c < lit<T>(0), pi - r, r);
+}
 
 /// atan2(s, c) for s >= 0: the angle in [0, pi].
 template <class T>
@@ -104,22 +115,6 @@ RECTSAMPLE_SR_INLINE T atan2_upper_quotients(const T& s, const T& c, const T& q,
     // |s| / |c| or |c| / |s| (s = c = 0: 0, as atan2_upper)
     const T t = select<T>(steep, abs(iq), select<T>(ac > lit<T>(0), abs(q), lit<T>(0)));
     return atan_fold(t, steep, c);
-}
-
-template <class T>
-RECTSAMPLE_SR_INLINE T atan_fold(const T& t, const mask_t<T>& steep, const T& c) {
-    {
-        const T z = t * t, z2 = z * z, z4 = z2 * z2;
-        const T p01 = lit<T>(0.9999999114438097L) + lit<T>(-0.33332093851154876L) * z;
-        const T p23 = lit<T>(0.19971381339427896L) + lit<T>(-0.1402946143862437L) * z;
-        const T p45 = lit<T>(0.09942890702557436L) + lit<T>(-0.05990682171103162L) * z;
-        const T p67 = lit<T>(0.0245587793795391L) + lit<T>(-0.004780962158604086L) * z;
-        T r = (p01 + z2 * p23) + z4 * (p45 + z2 * p67);
-        r = r * t;
-        const T half_pi = lit<T>(1.57079632679489661923L), pi = lit<T>(3.14159265358979323846L);
-        r = select<T>(steep, half_pi - r, r);
-        return select<T>(c < lit<T>(0), pi - r, r);
-    }
 }
 
 /// 1 / (2 atan(t)) for t in [0, 1], given t and 1 / t: Q(t^2) / (2 t) with Q(z) = t / atan(t)

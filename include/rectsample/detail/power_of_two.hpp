@@ -12,32 +12,37 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 namespace rectsample {
 namespace detail {
 
+/// 2^(emax + 1 - e) for the biased exponent e of m (clamped to emax = the largest finite
+/// exponent minus one, so that the result is finite): the power of two near 1/m, from the bits of
+/// an IEEE float S with U its unsigned integer of the same width.
+template <class S, class U> RECTSAMPLE_INLINE S inverse_power_of_two_bits(const S& m) {
+    static_assert(sizeof(S) == sizeof(U) && std::numeric_limits<S>::is_iec559, "an IEEE binary format");
+    constexpr int mantissa = std::numeric_limits<S>::digits - 1;           // 23, 52
+    constexpr U emask = U(2 * std::numeric_limits<S>::max_exponent - 1);   // 0xff, 0x7ff
+    constexpr U emax = emask - 2;                                           // 253, 2045
+    U bits;
+    std::memcpy(&bits, &m, sizeof bits);
+    U e = (bits >> mantissa) & emask;
+    e = e > emax ? emax : e;
+    const U kb = U(emax + 1 - e) << mantissa;
+    S k;
+    std::memcpy(&k, &kb, sizeof k);
+    return k;
+}
+
 /// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits;
 /// packets fall back to 1/m.
 template <class T> RECTSAMPLE_INLINE T inverse_power_of_two(const T& m) {
     if constexpr (std::is_same<T, float>::value) {
-        std::uint32_t bits;
-        std::memcpy(&bits, &m, sizeof bits);
-        std::uint32_t e = (bits >> 23) & 0xffu;
-        e = e > 253u ? 253u : e;
-        const std::uint32_t kb = (254u - e) << 23;
-        float k;
-        std::memcpy(&k, &kb, sizeof k);
-        return k;
+        return inverse_power_of_two_bits<float, std::uint32_t>(m);
     } else if constexpr (std::is_same<T, double>::value) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &m, sizeof bits);
-        std::uint64_t e = (bits >> 52) & 0x7ffu;
-        e = e > 2045u ? 2045u : e;
-        const std::uint64_t kb = (2046u - e) << 52;
-        double k;
-        std::memcpy(&k, &kb, sizeof k);
-        return k;
+        return inverse_power_of_two_bits<double, std::uint64_t>(m);
     }
 #ifdef RECTSAMPLE_HAS_PACK4
     else if constexpr (std::is_same<T, f4>::value) {
