@@ -18,10 +18,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace rsr {
 
 enum class brdf_model { lambert, gltf };
+
+/// The model's name on the command line and in OUT.json, and back (false for an unknown name).
+inline const char* to_string(brdf_model m) { return m == brdf_model::gltf ? "gltf" : "lambert"; }
+inline bool parse_brdf(const std::string& name, brdf_model& m) {
+    for (brdf_model c : {brdf_model::lambert, brdf_model::gltf})
+        if (name == to_string(c)) {
+            m = c;
+            return true;
+        }
+    return false;
+}
 
 struct shading_brdf {
     static constexpr float pi = 3.14159265358979323846f;
@@ -57,33 +69,27 @@ struct shading_brdf {
     /// f(wo, wi), without the cosine; 0 below the shading hemisphere (gltf).
     v3 eval(const v3& wi) const {
         if (model == brdf_model::lambert) return base * (1.f / pi);
-        const float nl = rectsample::dot(n, wi);
-        if (!(nl > 0.f)) return {0.f, 0.f, 0.f};
-        v3 h = wi + wo;
-        const float hl = rectsample::length(h);
-        if (!(hl > 0.f)) return {0.f, 0.f, 0.f};
-        h = h / hl;
-        const float nh = std::max(rectsample::dot(n, h), 0.f), vh = std::min(std::abs(rectsample::dot(wo, h)), 1.f);
-        const float dv = D(nh) * V(nl);
-        const float s5 = schlick5(vh);
-        const float fd = 0.04f + 0.96f * s5;
-        const v3 fm{base.x + (1.f - base.x) * s5, base.y + (1.f - base.y) * s5, base.z + (1.f - base.z) * s5};
-        const v3 dielectric = base * ((1.f - fd) / pi) + v3{1.f, 1.f, 1.f} * (fd * dv);
-        return dielectric * (1.f - metallic) + fm * (metallic * dv);
+        const half_terms t = terms(wi);
+        return t.ok ? eval_at(t) : v3{0.f, 0.f, 0.f};
     }
 
     /// Density (solid angle) of sample()'s directions.
     float pdf(const v3& wi) const {
-        const float nl = rectsample::dot(n, wi);
-        if (model == brdf_model::lambert) return std::max(nl, 0.f) / pi;
-        if (!(nl > 0.f)) return 0.f;
-        v3 h = wi + wo;
-        const float hl = rectsample::length(h);
-        if (!(hl > 0.f)) return 0.f;
-        h = h / hl;
-        const float nh = std::max(rectsample::dot(n, h), 0.f), vh = std::abs(rectsample::dot(wo, h));
-        const float ps = vh > 0.f ? D(nh) * nh / (4.f * vh) : 0.f;
-        return p_spec * ps + (1.f - p_spec) * nl / pi;
+        if (model == brdf_model::lambert) return std::max(rectsample::dot(n, wi), 0.f) / pi;
+        const half_terms t = terms(wi);
+        return t.ok ? pdf_at(t) : 0.f;
+    }
+
+    /// eval(wi) and pdf(wi) together (the half vector and D once), as the MIS weights need both.
+    struct value {
+        v3 f;
+        float pdf;
+    };
+    value eval_pdf(const v3& wi) const {
+        if (model == brdf_model::lambert) return {eval(wi), pdf(wi)};
+        const half_terms t = terms(wi);
+        if (!t.ok) return {{0.f, 0.f, 0.f}, 0.f};
+        return {eval_at(t), pdf_at(t)};
     }
 
     /// A direction with density pdf(); u in [0,1)^2, u_lobe in [0,1) picks the lobe (gltf).
@@ -121,6 +127,37 @@ struct shading_brdf {
     }
 
 private:
+    /// What eval and pdf share for one wi (gltf): n.l, n.h, |v.h| and D(h); ok = above the
+    /// shading hemisphere with a half vector.
+    struct half_terms {
+        float nl, nh, vh, d;
+        bool ok;
+    };
+    half_terms terms(const v3& wi) const {
+        half_terms t{rectsample::dot(n, wi), 0.f, 0.f, 0.f, false};
+        if (!(t.nl > 0.f)) return t;
+        v3 h = wi + wo;
+        const float hl = rectsample::length(h);
+        if (!(hl > 0.f)) return t;
+        h = h / hl;
+        t.nh = std::max(rectsample::dot(n, h), 0.f);
+        t.vh = std::abs(rectsample::dot(wo, h));
+        t.d = D(t.nh);
+        t.ok = true;
+        return t;
+    }
+    v3 eval_at(const half_terms& t) const {
+        const float dv = t.d * V(t.nl);
+        const float s5 = schlick5(std::min(t.vh, 1.f));
+        const float fd = 0.04f + 0.96f * s5;
+        const v3 fm{base.x + (1.f - base.x) * s5, base.y + (1.f - base.y) * s5, base.z + (1.f - base.z) * s5};
+        const v3 dielectric = base * ((1.f - fd) / pi) + v3{1.f, 1.f, 1.f} * (fd * dv);
+        return dielectric * (1.f - metallic) + fm * (metallic * dv);
+    }
+    float pdf_at(const half_terms& t) const {
+        const float ps = t.vh > 0.f ? t.d * t.nh / (4.f * t.vh) : 0.f;
+        return p_spec * ps + (1.f - p_spec) * t.nl / pi;
+    }
     float D(float nh) const {
         const float a2 = alpha * alpha, d = nh * nh * (a2 - 1.f) + 1.f;
         return a2 / (pi * d * d);

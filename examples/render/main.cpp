@@ -136,9 +136,7 @@ int main(int argc, char** argv) {
             else if (a == "--mis") opt.mis = true;
             else if (a == "--brdf") {
                 const std::string b = value();
-                if (b == "lambert") opt.brdf = rsr::brdf_model::lambert;
-                else if (b == "gltf") opt.brdf = rsr::brdf_model::gltf;
-                else throw cli_error("--brdf: expected lambert or gltf, got '" + b + "'");
+                if (!rsr::parse_brdf(b, opt.brdf)) throw cli_error("--brdf: expected lambert or gltf, got '" + b + "'");
             }
             else if (a == "--exposure") exposure = static_cast<float>(parse_double(a, value()));
             else if (a == "--stderr-out") stderr_path = value();
@@ -223,7 +221,7 @@ int main(int argc, char** argv) {
            << "  \"light_samples\": " << opt.light_samples << ",\n"
            << "  \"strata\": [" << st.nx << ", " << st.ny << "],\n"
            << "  \"mis\": " << (opt.mis ? "true" : "false") << ",\n"
-           << "  \"brdf\": \"" << (opt.brdf == rsr::brdf_model::gltf ? "gltf" : "lambert") << "\",\n"
+           << "  \"brdf\": \"" << rsr::to_string(opt.brdf) << "\",\n"
            << "  \"seed\": " << opt.seed << ",\n"
            << "  \"width\": " << opt.width << ",\n"
            << "  \"height\": " << opt.height << ",\n"

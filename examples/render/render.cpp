@@ -392,8 +392,10 @@ struct integrator : integrator_base {
                 const float cs = rectsample::dot(h.ns, ls.wi), cg = rectsample::dot(h.ng, ls.wi);
                 if (!(cs > 0.f) || !(cg > 0.f)) continue;
                 float w = sc.drawn.w[q] * cs;
+                // --brdf gltf: f and the BSDF's density towards the sample, together
+                const shading_brdf::value fb = lambert ? shading_brdf::value{f, 0.f} : bsdf.eval_pdf(ls.wi);
                 if (opt.mis) {
-                    const float pb = lambert ? cs / pi : bsdf.pdf(ls.wi), pl = n_light * ls.pdf;
+                    const float pb = lambert ? cs / pi : fb.pdf, pl = n_light * ls.pdf;
                     w *= pl / (pl + pb);
                 }
                 if (!(w > 0.f) || !std::isfinite(w)) continue;
@@ -403,8 +405,8 @@ struct integrator : integrator_base {
                 const float len = rectsample::length(d);
                 const float tfar = len - eps;
                 if (!(tfar > 0.f)) continue;
-                const v3 fs = lambert ? f : bsdf.eval(ls.wi);
-                const v3 c = textured ? mul(fs, s.light_radiance_at(L, ls.point)) * w : (lambert ? fl : mul(fs, L.radiance)) * w;
+                const v3 c = textured ? mul(fb.f, s.light_radiance_at(L, ls.point)) * w
+                                      : (lambert ? fl : mul(fb.f, L.radiance)) * w;
                 if (is_black(c)) continue;  // (a black texel: no shadow ray)
                 push(sc.packet, org, d / len, tfar, c, acc, st);
             }
@@ -422,7 +424,8 @@ struct integrator : integrator_base {
                 if (intersect(org, wi, std::numeric_limits<float>::infinity(), e, st)) {
                     const v3 le = emitted(e);
                     if (!is_black(le)) {
-                        const float pb = lambert ? cs / pi : bsdf.pdf(wi);
+                        const shading_brdf::value fb = lambert ? shading_brdf::value{f, cs / pi} : bsdf.eval_pdf(wi);
+                        const float pb = fb.pdf;
                         if (!(pb > 0.f)) return acc;  // (a sampled direction has pb > 0 up to rounding)
                         float w = 1.f;
                         const int li = e.tri->light;
@@ -432,7 +435,7 @@ struct integrator : integrator_base {
                             st.sampling_ticks += ticks() - t0;
                             w = pb / (pb + n_light * pl);
                         }
-                        acc = acc + mul(lambert ? f : bsdf.eval(wi), le) * (w * cs / pb);
+                        acc = acc + mul(fb.f, le) * (w * cs / pb);
                     }
                 }
             }
