@@ -328,6 +328,10 @@ def main():
         d["materials"][0]["pbrMetallicRoughness"]["metallicRoughnessTexture"] = {"index": 0}
     write("plane_metal_texture.gltf", doc([("plane", plane[0], plane[1], pbr([0.9, 0.6, 0.3], 1.0, 1.0)),
                                            ("light", light[0], light[1], emitter(10.0))], cam, mr_texture))
+    d = doc([("plane", plane[0], plane[1], pbr([0.9, 0.6, 0.3], 1.0, 1.0)),
+             ("light", light[0], light[1], emitter(10.0))], cam, mr_texture)
+    d["materials"][0]["pbrMetallicRoughness"]["metallicRoughnessTexture"] = {"index": 7}
+    write("bad_mr_texture.gltf", d)  # texture 7 of 1: refused under --brdf gltf (unused otherwise)
 
     # glTF alphaMode: a screen between the light and the plane, its left half cut out by a 2x1 RGBA
     # texture (alpha 0 | 255, NEAREST) under MASK, against the screen's right half alone; BLEND

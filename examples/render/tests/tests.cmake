@@ -221,3 +221,5 @@ rsr_pair_test(gltf.glossy_is_not_lambertian "${_rsr_data}/plane_glossy.gltf" "${
 rsr_pair_test(gltf.default_is_lambert "${_rsr_data}/plane_glossy.gltf" "${_rsr_data}/plane_glossy.gltf" same
               "${_px};--method;sr" "${_px};--method;sr;--brdf;lambert")
 rsr_fail_test(unknown_brdf "--brdf: expected lambert or gltf, got 'ggx'" "${_rsr_data}/plane_glossy.gltf" --brdf ggx)
+rsr_fail_test(bad_metallic_roughness_texture "metallicRoughnessTexture: texture index 7 out of range"
+              "${_rsr_data}/bad_mr_texture.gltf" --brdf gltf)
