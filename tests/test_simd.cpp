@@ -50,6 +50,7 @@ TEST_CASE("area sampler and solid angle: packet lanes equal scalar results", "[s
         const auto lsp = sp.sample(up);
         const P pdfp = sp.pdf(lsp.wi);
         const auto invp = sp.invert(lsp.wi);
+        const auto iuvp = sp.invert(lsp.wi, lsp.uv);
         const P omp = solid_angle(lp, pp);
         for (std::size_t i = 0; i < W; ++i) {
             const area_sampler<float> ss(light, pts[i]);
@@ -63,6 +64,10 @@ TEST_CASE("area sampler and solid angle: packet lanes equal scalar results", "[s
             INFO("lane " << i << " packet " << pdfp[i] << " scalar " << q << " cos " << cos_l);
             REQUIRE(std::abs(pdfp[i] - q) <= 64 * 6e-8f * (1 + 1 / cos_l) * std::abs(q));
             REQUIRE(static_cast<bool>(invp.valid[i]) == static_cast<bool>(ss.invert(ls.wi).valid));
+            const auto iuv = ss.invert(ls.wi, ls.uv);  // area sampling: u = uv
+            REQUIRE(static_cast<bool>(iuvp.valid[i]) == static_cast<bool>(iuv.valid));
+            REQUIRE(same(iuvp.u.x[i], iuv.u.x));
+            REQUIRE(same(iuvp.u.y[i], iuv.u.y));
             const float om = solid_angle(light, pts[i]);
             INFO("lane " << i << " solid angle: packet " << omp[i] << " scalar " << om);
             // the packet's atan2 is std::experimental's, not libm's: a few ulps apart

@@ -246,6 +246,93 @@ TEST_CASE("sr: invert is the inverse of sample; pdf(sample) == pdf(direction)", 
     REQUIRE(n > 3000);
 }
 
+TEST_CASE("sr, sr-cos: invert(wi, uv) returns a float sample's u where its direction alone cannot", "[sr]") {
+    // a float direction fixes the point on a 1e-4 light at distance 10 only to ~6e-3 of its side,
+    // and under a grazing point a float uv cannot fix it near the foot: each coordinate is taken
+    // from whichever resolves it (rect_view::at_uv)
+    rng r(21);
+    int n = 0, tiny_by_wi_off = 0;
+    for (int k = 0; k < 600; ++k) {
+        const setup s = in_front(k % 3 == 0 ? r.tiny() : k % 3 == 1 ? r.glancing(k % 2 == 0, std::pow(10.0, r.U(-5, -2))) : r.typical());
+        const rect<float> lf = rect_cast<float>(s.light);
+        const vec3<float> pf = vec_cast<float>(s.p);
+        const sr_sampler<float> sf(lf, pf);
+        const sr_cos_sampler<float> cf(lf, pf, vec_cast<float>(normalize(s.light.s - s.p)));
+        for (int j = 0; j < 16 && sf.valid(); ++j) {
+            const vec2<float> u{static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+            const light_sample<float> x = sf.sample(u);
+            REQUIRE(x.valid);
+            const light_inverse<float> iv = sf.invert(x.wi, x.uv);
+            REQUIRE(iv.valid);
+            REQUIRE(std::abs(iv.u.x - u.x) <= 1e-3f);
+            REQUIRE(std::abs(iv.u.y - u.y) <= 1e-3f);
+            if (k % 3 == 0) {
+                const light_inverse<float> iw = sf.invert(x.wi);
+                tiny_by_wi_off += !(std::abs(iw.u.x - u.x) <= 1e-3f && std::abs(iw.u.y - u.y) <= 1e-3f);
+            }
+            const light_sample<float> y = cf.sample(u);
+            if (y.valid) {
+                const light_inverse<float> ic = cf.invert(y.wi, y.uv);
+                REQUIRE(ic.valid);
+                REQUIRE(std::abs(ic.u.x - u.x) <= 1e-3f);
+                REQUIRE(std::abs(ic.u.y - u.y) <= 1e-3f);
+            }
+            ++n;
+        }
+    }
+    REQUIRE(n > 6000);
+    REQUIRE(tiny_by_wi_off > 100);  // what the direction alone could not do (most of the tiny-light samples)
+}
+
+TEST_CASE("sr: float invert(wi) of a huge light whose y range straddles the foot", "[sr]") {
+    // rectsample-stress, huge, float (2026-12-17): a 1e4 light seen from height 1 near one edge,
+    // y0 = -6410, y1 = 3590. The inverse's strip solid angles cancel there (y0 y1 < 0) and took
+    // the float corner distances (1 ulp ~ 5e-4): u off by up to 5e-3. Now recomputed in double.
+    const rect_result<float> lr = make_rect<float>({0, 0, 0}, {10000, 0, 0}, {0, 10000, 0});
+    REQUIRE(lr);
+    rect<float> L = lr.value;
+    vec3<float> p{9990.5f, 6410.f, 1.f};
+    if (dot(p - L.s, L.n) < 0) p.z = -p.z;
+    const sr_sampler<float> s(L, p);
+    REQUIRE(s.valid());
+    rng r(22);
+    int n = 0;
+    for (int j = 0; j < 4000; ++j) {
+        const vec2<float> u{static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
+        const light_sample<float> x = s.sample(u);
+        REQUIRE(x.valid);
+        for (const light_inverse<float>& iv : {s.invert(x.wi), s.invert(x.wi, x.uv)}) {
+            REQUIRE(iv.valid);
+            REQUIRE(std::abs(iv.u.x - u.x) <= 1e-3f);
+            REQUIRE(std::abs(iv.u.y - u.y) <= 1e-3f);
+        }
+        ++n;
+    }
+    REQUIRE(n == 4000);
+}
+
+TEST_CASE("sr: invert(wi, uv) of uv off the light or NaN is invalid, u = 0", "[sr]") {
+    const rect_result<double> lr = make_rect<double>({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+    REQUIRE(lr);
+    vec3<double> p{0.3, 0.4, 1.0};
+    if (dot(p - lr.value.s, lr.value.n) < 0) p.z = -p.z;
+    const sr_sampler<double> s(lr.value, p);
+    const light_sample<double> x = s.sample({0.25, 0.75});
+    REQUIRE(x.valid);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const vec2<double>& uv : {vec2<double>{1.5, 0.5}, vec2<double>{0.5, -0.1}, vec2<double>{nan, 0.5},
+                                   vec2<double>{0.5, std::numeric_limits<double>::infinity()}}) {
+        const light_inverse<double> iv = s.invert(x.wi, uv);
+        REQUIRE_FALSE(iv.valid);
+        REQUIRE(iv.u.x == 0);
+        REQUIRE(iv.u.y == 0);
+    }
+    // within rounding of the edge (a / lx rounded up) it is on the light
+    const light_inverse<double> edge = s.invert(x.wi, {1 + 4 * std::numeric_limits<double>::epsilon(), 0.5});
+    REQUIRE(edge.valid);
+    REQUIRE(edge.u.x > 0.99);
+}
+
 TEST_CASE("sr: u on the edges of [0,1)^2 gives points on the light and directions that hit it", "[sr]") {
     rng r(5);
     const float top = one_minus_epsilon<float>();
@@ -434,12 +521,15 @@ TEST_CASE("sr: native_simd<float> lanes equal the scalar sampler, lanes in diffe
         // pdf and inverse of the same directions (the scalar sampler's): glancing hits amplify
         // last-bit differences (FMA contraction differs between the two paths)
         vec3<P> wp;
+        vec2<P> uvp;
         for (std::size_t i = 0; i < W; ++i) {
             const light_sample<float> xf = sr_sampler<float>(rect_cast<float>(s[i].light), vec_cast<float>(s[i].p)).sample(us[i]);
             set(wp.x, i, xf.wi.x), set(wp.y, i, xf.wi.y), set(wp.z, i, xf.wi.z);
+            set(uvp.x, i, xf.uv.x), set(uvp.y, i, xf.uv.y);
         }
         const P pdfp = sp.pdf(wp);
         const light_inverse<P> ivp = sp.invert(wp);
+        const light_inverse<P> iup = sp.invert(wp, uvp);
         const vec3<P> nr{P(0.3f), P(-0.2f), P(0.9f)};
         const sr_cos_sampler<P> cp(lp, pp, nr);
         const light_sample<P> cxp = cp.sample(up);
@@ -462,6 +552,15 @@ TEST_CASE("sr: native_simd<float> lanes equal the scalar sampler, lanes in diffe
             const float pdff = sf.pdf(xf.wi);
             REQUIRE(std::abs(pdfp[i] - pdff) <= 1e-5f * pdff);
             const light_inverse<float> ivf = sf.invert(xf.wi);
+            // from the direction and the rectangle parameters: every lane, every kind
+            const light_inverse<float> iuf = sf.invert(xf.wi, xf.uv);
+            REQUIRE(bool(iup.valid[i]) == bool(iuf.valid));
+            REQUIRE(std::abs(iup.u.x[i] - iuf.u.x) <= 1e-3f);
+            REQUIRE(std::abs(iup.u.y[i] - iuf.u.y) <= 1e-3f);
+            if (xf.valid) {
+                REQUIRE(std::abs(iuf.u.x - us[i].x) <= 1e-3f);
+                REQUIRE(std::abs(iuf.u.y - us[i].y) <= 1e-3f);
+            }
             // A float direction does not pin down where it meets the light to 1e-3 of its size when
             // the light is 1e-4 wide at distance 10 or lies 1e-12 below p (last-bit differences, e.g.
             // FMA contraction, move the hit by more): no inverse comparison for those lanes.

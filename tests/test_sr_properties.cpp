@@ -9,15 +9,23 @@ using namespace rectsample::testing;
 
 
 TEST_CASE("sr passes every property check (double)", "[sr][properties]") { require_properties<double>(sr_adapter{}); }
+// invert(wi, uv) in float: at most the 0.01% of the round trips off by > 1e-3 where the
+// sample's own wi and uv fix u (rectsample-stress: 0 of 1e6 per category for sr, 4 for sr-cos
+// in glancing-over with g++; the allowance covers another compiler's rounding of the same cases)
+static expectations float_uv_inverse() {
+    expectations e = float_direction_limits();
+    e.inverse_uv_off_1e3 = 1e-4;
+    return e;
+}
 TEST_CASE("sr passes every property check (float)", "[sr][properties]") {
-    require_properties<float>(sr_adapter{}, float_direction_limits());
+    require_properties<float>(sr_adapter{}, float_uv_inverse());
 }
 // sr-cos's pdf by direction inverts SR and then the warp: under a grazing point SR's inverse
 // is ill-conditioned at the light's far edges (a sliver of u covers them), so pdf(direction)
 // agrees with the sample's pdf to ~1e-6 there rather than to rounding; what MIS notices
 // (> 1e-3) must not happen.
 static expectations cos_expectations(bool is_float) {
-    expectations e = is_float ? float_direction_limits() : expectations{};
+    expectations e = is_float ? float_uv_inverse() : expectations{};
     e.pdf_dir_mismatch = 1.0;
     if (!is_float) e.pdf_dir_off_1e3 = 1e-4;
     return e;

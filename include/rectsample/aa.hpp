@@ -126,6 +126,14 @@ public:
         return r;
     }
 
+    /// The u of the point with rectangle parameters uv (seen along wi): uv itself (the u-form).
+    light_inverse<T> invert(const vec3<T>&, const vec2<T>& uv) const {
+        light_inverse<T> r = detail::uv_inverse(v_, uv);
+        r.valid = r.valid && valid();
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
     /// True where the sec. 3.4 fallback is active (weights = exact area-sampling weights).
     mask taylor() const { return taylor_; }
 

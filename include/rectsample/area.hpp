@@ -51,6 +51,38 @@ struct rect_view {
         wi = (ux * x + uy * y - f.nf * f.h) * inv;
     }
 
+    /// The point with rectangle parameters uv: corner-relative (a, b), foot-relative (x, y) (in
+    /// the wide type: x0 + a in T would round x near the foot); `wi_x`, `wi_y` where the hit of
+    /// a float direction places that coordinate better than a float uv: the hit's error in x is
+    /// ~eps d (h + |x|) / h (d = |p - point|), uv's ~eps lx (near the foot of a grazing point
+    /// the direction wins, on a small or distant light uv); `in`: uv in [0,1]^2 (to rounding:
+    /// uv is clamped onto it), frame valid.
+    struct uv_point {
+        T a, b, x, y;
+        mask_t<T> wi_x, wi_y, in;
+    };
+    RECTSAMPLE_INLINE uv_point at_uv(const vec2<T>& uv_in) const {
+        using VT = value_traits<T>;
+        using W = wide_t<T>;
+        using M = mask_t<T>;
+        // uv within rounding of [0,1]^2 (a / lx rounded up at the far edge) counts as on the light
+        const T zero = lit<T>(0), one = lit<T>(1), tol = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon());
+        const M in_x = mask_and<M>(uv_in.x >= -tol, uv_in.x <= one + tol), in_y = mask_and<M>(uv_in.y >= -tol, uv_in.y <= one + tol);
+        const vec2<T> uv{clamp(uv_in.x, zero, one), clamp(uv_in.y, zero, one)};
+        uv_point q;
+        q.a = uv.x * lx;
+        q.b = uv.y * ly;
+        const W xw = VT::widen(f.x0) + VT::widen(uv.x) * VT::widen(lx);
+        const W yw = VT::widen(f.y0) + VT::widen(uv.y) * VT::widen(ly);
+        const W hw = VT::widen(f.h), dw = sqrt(xw * xw + yw * yw + hw * hw);
+        q.x = VT::narrow(xw);
+        q.y = VT::narrow(yw);
+        q.wi_x = VT::narrow(dw * (hw + abs(xw))) < f.h * lx;
+        q.wi_y = VT::narrow(dw * (hw + abs(yw))) < f.h * ly;
+        q.in = mask_and<M>(mask_and<M>(in_x, in_y), f.valid);
+        return q;
+    }
+
     /// Intersect the ray p + t wi with the light's plane.
     RECTSAMPLE_INLINE plane_hit<T> hit(const vec3<T>& wi) const {
         plane_hit<T> r;
@@ -69,6 +101,15 @@ struct rect_view {
         return r;
     }
 };
+
+/// The inverse of a map whose u is the rectangle parameters themselves (area sampling, AA's u-form).
+template <class T> RECTSAMPLE_INLINE light_inverse<T> uv_inverse(const rect_view<T>& v, const vec2<T>& uv) {
+    const T zero = lit<T>(0), top = lit<T>(one_minus_epsilon<T>());
+    light_inverse<T> r;
+    r.valid = v.at_uv(uv).in;
+    r.u = select(r.valid, vec2<T>{clamp(uv.x, zero, top), clamp(uv.y, zero, top)}, vec2<T>{zero, zero});
+    return r;
+}
 }  // namespace detail
 
 template <class T>
@@ -112,6 +153,10 @@ public:
         r.valid = h.inside;
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
+    }
+    /// The u of the point with rectangle parameters uv (seen along wi): uv itself.
+    RECTSAMPLE_INLINE light_inverse<T> invert(const vec3<T>&, const vec2<T>& uv) const {
+        return detail::uv_inverse(v_, uv);
     }
 
 private:

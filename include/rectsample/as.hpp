@@ -323,6 +323,19 @@ struct as_setup {
         x = as_clamp(hit.t * dot(wi, v.ux), ax.x0, ax.x1);
         y = as_clamp(hit.t * dot(wi, v.uy), ay.x0, ay.x1);
     }
+
+    /// The point with rectangle parameters uv seen along wi, each coordinate from whichever input
+    /// resolves it (rect_view::at_uv): foot-relative (x, y), corner-relative (a, b); `in` as at_uv.
+    RECTSAMPLE_AS_INLINE void uv_xy(const vec3<T>& wi, const vec2<T>& uv, T& x, T& y, T& a, T& b, mask_t<T>& in) const {
+        const auto q = v.at_uv(uv);
+        T xh, yh;
+        hit_xy(as_hit(v, wi), wi, xh, yh);
+        x = as_clamp(as_sel<T>(q.wi_x, xh, q.x), ax.x0, ax.x1);
+        y = as_clamp(as_sel<T>(q.wi_y, yh, q.y), ay.x0, ay.x1);
+        a = as_clamp(q.a, lit<T>(0), ax.len);
+        b = as_clamp(q.b, lit<T>(0), ay.len);
+        in = q.in;
+    }
 };
 
 }  // namespace detail
@@ -340,6 +353,8 @@ public:
         : s_(light, p, prm) {}
 
     mask valid() const { return s_.v.f.valid; }
+    /// The light seen from p (the frame all samplers share).
+    const detail::rect_view<T>& view() const { return s_.v; }
 
     /// Memo eq. 1: pdf = f_x(x) f_y(y) d^2 / cos theta' = f_x f_y d^3 / h [1/sr], exact for each regime.
     RECTSAMPLE_AS_INLINE light_sample<T> sample(const vec2<T>& u) const {
@@ -374,13 +389,15 @@ public:
         T x, y;
         s_.hit_xy(h, wi, x, y);
         const T a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len), b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
-        const T top = lit<T>(one_minus_epsilon<T>());
-        light_inverse<T> r;
-        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
-               detail::as_clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
-        r.valid = h.inside;
-        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
-        return r;
+        return invert_at(x, y, a, b, h.inside);
+    }
+    /// The u of the point with rectangle parameters uv seen along wi (both from a sample, or from
+    /// a ray that hit the light; sr_sampler::invert(wi, uv)): free of the direction's resolution.
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
+        T x, y, a, b;
+        mask in;
+        s_.uv_xy(wi, uv, x, y, a, b, in);
+        return invert_at(x, y, a, b, in);
     }
 
     /// Which dimensions fell back to uniform (for tests and the study).
@@ -388,6 +405,16 @@ public:
     mask uniform_y() const { return s_.ay.uniform; }
 
 private:
+    light_inverse<T> invert_at(const T& x, const T& y, const T& a, const T& b, const mask& valid) const {
+        const T top = lit<T>(one_minus_epsilon<T>());
+        light_inverse<T> r;
+        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
+               detail::as_clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
+        r.valid = valid;
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
+
     detail::as_setup<T> s_;
 };
 
@@ -483,14 +510,17 @@ public:
         T x, y, a, b, i, j;
         cell cx, cy;
         locate(h, wi, x, y, a, b, i, j, cx, cy);
-        const T top = lit<T>(one_minus_epsilon<T>());
-        const T fx = detail::as_clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
-        const T fy = detail::as_clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
-        light_inverse<T> r;
-        r.u = {detail::as_clamp((i + fx) / ntx_, lit<T>(0), top), detail::as_clamp((j + fy) / nty_, lit<T>(0), top)};
-        r.valid = h.inside && valid();
-        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
-        return r;
+        return invert_in(x, y, a, b, i, j, cx, cy, h.inside);
+    }
+    /// The u of the point with rectangle parameters uv seen along wi (as_progressive_sampler::invert(wi, uv)).
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
+        T x, y, a, b;
+        mask in;
+        s_.uv_xy(wi, uv, x, y, a, b, in);
+        T i, j;
+        cell cx, cy;
+        locate(x, y, a, b, i, j, cx, cy);
+        return invert_in(x, y, a, b, i, j, cx, cy, in);
     }
 
     mask uniform_x() const { return s_.ax.uniform; }
@@ -560,11 +590,28 @@ private:
         s_.hit_xy(h, wi, x, y);
         a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len);
         b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
+        locate(x, y, a, b, i, j, cx, cy);
+    }
+    /// The cell of the point (x, y) foot-relative, (a, b) corner-relative, and the cell's edges.
+    void locate(const T& x, const T& y, const T& a, const T& b, T& i, T& j, cell& cx, cell& cy) const {
         T fx, fy;
         split(detail::as_axis_cdf(s_.ax, x, a), ntx_, i, fx);
         split(detail::as_axis_cdf(s_.ay, y, b), nty_, j, fy);
         cx = edges(s_.ax, i, ntx_);
         cy = edges(s_.ay, j, nty_);
+    }
+
+    /// u from the point's cell (i, j) and its position in the cell.
+    light_inverse<T> invert_in(const T& x, const T& y, const T& a, const T& b, const T& i, const T& j, const cell& cx,
+                               const cell& cy, const mask& valid) const {
+        const T top = lit<T>(one_minus_epsilon<T>());
+        const T fx = detail::as_clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
+        const T fy = detail::as_clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
+        light_inverse<T> r;
+        r.u = {detail::as_clamp((i + fx) / ntx_, lit<T>(0), top), detail::as_clamp((j + fy) / nty_, lit<T>(0), top)};
+        r.valid = valid && this->valid();
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
     }
 
     detail::as_setup<T> s_;

@@ -498,17 +498,35 @@ public:
     /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
     light_inverse<T> invert(const vec3<T>& wi) const {
         const foot_hit fh = wide_hit(wi);
-        const detail::plane_hit<T>& hit = fh.hit;
+        return invert_at(fh.hit.a, fh.hit.b, fh.x, fh.y, inside(fh.hit));
+    }
+
+    /// The u of the point with rectangle parameters uv, seen in direction wi (both from a sample,
+    /// or from a ray that hit the light): each coordinate from whichever input resolves it
+    /// (rect_view::at_uv: a float wi near the foot of a grazing point, a float uv on a small or
+    /// distant light). The
+    /// round trip invert(s.wi, s.uv) of a sample s returns its u in every stress category, float
+    /// included; invert(wi) alone is limited by the direction's resolution (docs/methods/sr.md).
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
+        const auto q = v_.at_uv(uv);
+        const foot_hit fh = wide_hit(wi);
+        return invert_at(q.a, q.b, select<T>(q.wi_x, fh.x, q.x), select<T>(q.wi_y, fh.y, q.y),
+                         mask_and<mask_t<T>>(valid_, q.in));
+    }
+
+private:
+    /// The inverse at a point of the light given by corner-relative (a, b) and foot-relative (x, y).
+    light_inverse<T> invert_at(const T& ha, const T& hb, const T& fx, const T& fy, const mask_t<T>& valid) const {
         light_inverse<T> r;
-        r.valid = inside(hit);
+        r.valid = valid;
         const T zero = lit<T>(0), one = lit<T>(1), top = lit<T>(one_minus_epsilon<T>());
         if (!fixes_) {
-            r.u = textbook_invert(clamp(hit.a, zero, lx_), clamp(hit.b, zero, ly_));
+            r.u = textbook_invert(clamp(ha, zero, lx_), clamp(hb, zero, ly_));
         } else {
-            const T a = clamp(hit.a * k_, zero, lx_), b = clamp(hit.b * k_, zero, ly_);
-            const T x = clamp(fh.x * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
+            const T a = clamp(ha * k_, zero, lx_), b = clamp(hb * k_, zero, ly_);
+            const T x = clamp(fx * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
             const T Ds = x * x + h2_;
-            const T yo = clamp(fh.y * k_, y0o_, y0o_ + ly_);
+            const T yo = clamp(fy * k_, y0o_, y0o_ + ly_);
             // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
             T u1 = a / lx_;
             const mask_t<T> sr = r.valid && !taylor_ && !ident_;
@@ -523,10 +541,16 @@ public:
                 const W h2w = hw * hw, Dsw = xw * xw + h2w;
                 const W rx0w = sqrt(Dsw + y0w * y0w), rx1w = sqrt(Dsw + y1w * y1w);
                 const W lyw = wd(ly_), alw = xw - x0w, arw = x1w - xw;
-                const detail::sin_cos<W> L = detail::rect_half_angle(x0w, xw, y0w, y1w, h2w, wd(r00_), wd(r01_), rx0w,
-                                                                     rx1w, hw * alw * lyw);
-                const detail::sin_cos<W> R = detail::rect_half_angle(xw, x1w, y0w, y1w, h2w, rx0w, rx1w, wd(r10_),
-                                                                     wd(r11_), hw * arw * lyw);
+                // the corner distances again in the wide type: the strip's VOS terms cancel where the
+                // light's y range straddles the foot (y0 y1 < 0), and a float distance (1 ulp of
+                // 6e3 for a 1e4 light seen from 1) left u off by 5e-3 there
+                const W D0w = x0w * x0w + h2w, D1w = x1w * x1w + h2w;
+                const W r00w = sqrt(D0w + y0w * y0w), r01w = sqrt(D0w + y1w * y1w);
+                const W r10w = sqrt(D1w + y0w * y0w), r11w = sqrt(D1w + y1w * y1w);
+                const detail::sin_cos<W> L = detail::rect_half_angle(x0w, xw, y0w, y1w, h2w, r00w, r01w, rx0w, rx1w,
+                                                                     hw * alw * lyw);
+                const detail::sin_cos<W> R = detail::rect_half_angle(xw, x1w, y0w, y1w, h2w, rx0w, rx1w, r10w, r11w,
+                                                                     hw * arw * lyw);
                 const auto left = alw <= arw;
                 using WT = value_traits<W>;
                 const W w = W(scalar_t<W>(2)) * detail::atan2_upper(abs(WT::select(left, L.s, R.s)), WT::select(left, L.c, R.c));
@@ -552,7 +576,6 @@ public:
         return r;
     }
 
-private:
     template <class U> friend class sr_sampler;
     /// Batch samples [i, i + W k) of sample_batch in packets P of W lanes (float only); returns
     /// the index of the first sample left.

@@ -105,8 +105,16 @@ public:
     }
 
     /// The u with sample(u).wi == wi: SR's inverse, then the bilinear CDFs.
-    light_inverse<T> invert(const vec3<T>& wi) const {
-        light_inverse<T> r = sr_.invert(wi);
+    light_inverse<T> invert(const vec3<T>& wi) const { return unwarp(sr_.invert(wi)); }
+    /// The u of the point with rectangle parameters uv seen in direction wi (sr_sampler::invert(wi, uv)).
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return unwarp(sr_.invert(wi, uv)); }
+
+    /// Corner weights (for tests): clamped cosines at u = (0,0), (1,0), (0,1), (1,1).
+    T weight(int i) const { return i == 0 ? w00_ : i == 1 ? w10_ : i == 2 ? w01_ : w11_; }
+
+private:
+    /// SR's u -> the u of the bilinear warp in front of it (the warp's CDFs).
+    light_inverse<T> unwarp(light_inverse<T> r) const {
         const T v = detail::invert_linear(r.u.y, w00_ + w10_, w01_ + w11_);
         const T a = w00_ + r.u.y * (w01_ - w00_), b = w10_ + r.u.y * (w11_ - w10_);
         const T u = detail::invert_linear(r.u.x, a, b);
@@ -116,10 +124,6 @@ public:
         return r;
     }
 
-    /// Corner weights (for tests): clamped cosines at u = (0,0), (1,0), (0,1), (1,1).
-    T weight(int i) const { return i == 0 ? w00_ : i == 1 ? w10_ : i == 2 ? w01_ : w11_; }
-
-private:
     /// The warped u and 1 - u, computed in the wide type: the SR map behind is steep near its
     /// edges at grazing incidence, so 1 - u must not come from a u rounded to T.
     void warp(const vec2<T>& u, vec2<T>& w, vec2<T>& cw) const {

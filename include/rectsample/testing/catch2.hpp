@@ -19,6 +19,7 @@ struct expectations {
     double pdf_off_1e2 = 0;       ///< pdf vs density actually sampled, relative error > 1e-2
     double map_off_1e3 = 0;       ///< point vs the long-double map, > 1e-3 of the light's size
     double inverse_off_1e3 = 0;   ///< round trip u -> wi -> u error > 1e-3 (when has_inverse)
+    double inverse_uv_off_1e3 = 0;  ///< round trip u -> (wi, uv) -> u error > 1e-3 (samplers with invert(wi, uv))
     double pdf_dir_mismatch = 0;  ///< sample().pdf vs pdf(sample().wi) beyond rounding
     double pdf_dir_off_1e3 = 0;   ///< ... by more than 1e-3
     double invalid_visible = 0;   ///< fraction of samples with no sample although the light is visible
@@ -53,6 +54,8 @@ void require_properties(const Adapter& adapter, category cat, const expectations
     REQUIRE(static_cast<double>(r.pdf_dir_off_1e3) <= e.pdf_dir_off_1e3 * nv);
     REQUIRE(static_cast<double>(r.invalid_visible) <= e.invalid_visible * static_cast<double>(r.samples));
     REQUIRE(static_cast<double>(r.inverse_off_1e3) <= e.inverse_off_1e3 * static_cast<double>(std::max<long long>(1, r.inverse_tested)));
+    REQUIRE(static_cast<double>(r.inverse_uv_off_1e3) <=
+            e.inverse_uv_off_1e3 * static_cast<double>(std::max<long long>(1, r.inverse_uv_tested)));
     if (e.check_bias && Adapter::unbiased) {
         REQUIRE(r.bias_configs > 0);
         REQUIRE(r.bias_flags_solid_angle + r.bias_flags_cosine + r.bias_flags_irradiance == 0);

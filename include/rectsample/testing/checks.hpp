@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -51,6 +52,11 @@ struct stress_report {
     long long pdf_dir_off_1e3 = 0;   ///< ... by more than 1e-3 relative (what MIS weights notice)
     long long map_off_1e3 = 0;       ///< point farther than 1e-3 of the light's size from the long-double map
     long long inverse_tested = 0, inverse_off_1e3 = 0;  ///< |invert(sample(u).wi) - u| > 1e-3 (or invalid)
+    /// the same for invert(wi, uv) of the sample, counted only where the exact (long-double)
+    /// inverse of the same float wi and uv is within 1e-4 (else the float outputs themselves do
+    /// not fix u to better than the tolerance, e.g. a point on the light's edge far from the foot
+    /// of a grazing p, seen across the steep part of the map: `unresolvable`)
+    long long inverse_uv_tested = 0, inverse_uv_off_1e3 = 0, inverse_uv_unresolvable = 0;
     long long reference_invalid = 0; ///< the reference density could not be resolved to 1e-3 (not counted above)
     // statistics
     long long bias_configs = 0;
@@ -64,6 +70,13 @@ struct stress_report {
 };
 
 namespace detail {
+
+/// Whether sampler S has invert(wi, uv) (the inverse from a sample's direction and rectangle parameters).
+template <class S, class LS, class = void> struct has_uv_inverse : std::false_type {};
+template <class S, class LS>
+struct has_uv_inverse<S, LS, std::void_t<decltype(std::declval<const S&>().invert(std::declval<const LS&>().wi,
+                                                                                  std::declval<const LS&>().uv))>>
+    : std::true_type {};
 
 template <class T> constexpr ld eps() { return static_cast<ld>(std::numeric_limits<T>::epsilon()); }
 
@@ -360,6 +373,18 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
                 const ld du = std::max(std::abs(static_cast<ld>(iu.u.x) - static_cast<ld>(u.x)),
                                        std::abs(static_cast<ld>(iu.u.y) - static_cast<ld>(u.y)));
                 if (!static_cast<bool>(iu.valid) || !(du <= 1e-3L)) ++rep.inverse_off_1e3;
+                if constexpr (detail::has_uv_inverse<decltype(s), decltype(ls)>::value) {
+                    ++rep.inverse_uv_tested;
+                    const auto iv = s.invert(ls.wi, ls.uv);
+                    const ld dv = std::max(std::abs(static_cast<ld>(iv.u.x) - static_cast<ld>(u.x)),
+                                           std::abs(static_cast<ld>(iv.u.y) - static_cast<ld>(u.y)));
+                    if (!static_cast<bool>(iv.valid) || !(dv <= 1e-3L)) {
+                        const auto ev = ref.invert(vec_cast<ld>(ls.wi), vec2<ld>{static_cast<ld>(ls.uv.x), static_cast<ld>(ls.uv.y)});
+                        const ld de = std::max(std::abs(ev.u.x - static_cast<ld>(u.x)), std::abs(ev.u.y - static_cast<ld>(u.y)));
+                        if (static_cast<bool>(ev.valid) && de <= 1e-4L) ++rep.inverse_uv_off_1e3;
+                        else ++rep.inverse_uv_unresolvable;
+                    }
+                }
             }
         }
         if (!do_bias) continue;
@@ -469,6 +494,8 @@ inline std::string format_table(const stress_report* reports, std::size_t count)
     row("pdf(sample) != pdf(direction)", [&](const R& r) { return pct(r.pdf_dir_mismatch, r.valid_samples); });
     row("pdf(sample) vs pdf(direction) > 1e-3", [&](const R& r) { return pct(r.pdf_dir_off_1e3, r.valid_samples); });
     row("inverse round trip > 1e-3", [&](const R& r) { return pct(r.inverse_off_1e3, r.inverse_tested); });
+    row("inverse round trip from (wi, uv) > 1e-3", [&](const R& r) { return pct(r.inverse_uv_off_1e3, r.inverse_uv_tested); });
+    row("... not resolved by the sample's wi, uv themselves", [&](const R& r) { return pct(r.inverse_uv_unresolvable, r.inverse_uv_tested); });
     row("reference not evaluable", [&](const R& r) { return pct(r.reference_invalid, r.valid_samples); });
     row("biased (z>4, tail p<6e-5): Omega / cos / E", [](const R& r) {
         return std::to_string(r.bias_flags_solid_angle) + " / " + std::to_string(r.bias_flags_cosine) + " / " +
