@@ -137,6 +137,37 @@ TEMPLATE_TEST_CASE("as-progressive: round trip and pdf by direction", "[as][inve
     REQUIRE(checked == 1200);
 }
 
+TEST_CASE("as: float invert(wi, uv) returns u where the direction alone cannot (tiny, glancing-outside, huge)", "[as][inverse]") {
+    // a float direction fixes the point on a tiny light only to ~6e-3 of its side; the rectangle
+    // parameters fix it (rect_view::at_uv). Stratified as (u-form over 4 x 4 cells) as well.
+    std::mt19937_64 g(31);
+    std::uniform_real_distribution<double> U(0, 1);
+    int checked = 0, by_wi_off = 0;
+    for (const char* cat : {"tiny", "glancing-outside", "huge", "typical"}) {
+        for (int c = 0; c < 150; ++c) {
+            const auto s = to<float>(draw(cat, g));
+            const as_progressive_sampler<float> S(s.light, s.p);
+            const as_sampler<float> A(s.light, s.p, 4, 4);
+            for (int k = 0; k < 8 && S.valid(); ++k) {
+                const vec2<float> u{float(U(g)), float(U(g))};
+                for (int which = 0; which < 2; ++which) {
+                    const light_sample<float> ls = which ? A.sample(u) : S.sample(u);
+                    if (!ls.valid) continue;
+                    const light_inverse<float> iv = which ? A.invert(ls.wi, ls.uv) : S.invert(ls.wi, ls.uv);
+                    INFO(cat << " u " << u.x << " " << u.y << " -> " << iv.u.x << " " << iv.u.y);
+                    REQUIRE(iv.valid);
+                    REQUIRE(std::max(std::abs(double(iv.u.x - u.x)), std::abs(double(iv.u.y - u.y))) <= 1e-3);
+                    const light_inverse<float> iw = which ? A.invert(ls.wi) : S.invert(ls.wi);
+                    by_wi_off += !(std::max(std::abs(double(iw.u.x - u.x)), std::abs(double(iw.u.y - u.y))) <= 1e-3);
+                    ++checked;
+                }
+            }
+        }
+    }
+    REQUIRE(checked > 3000);
+    REQUIRE(by_wi_off > 500);  // what the direction alone could not do
+}
+
 TEST_CASE("as-progressive: unbiased against the analytic integrals", "[as][bias]") {
     std::mt19937_64 g(4);
     std::uniform_real_distribution<double> U(0, 1);
@@ -395,6 +426,7 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
         }
         const light_sample<V> lv = SV.sample(u);
         const V pdv = SV.pdf(lv.wi);
+        const light_inverse<V> iv = SV.invert(lv.wi, lv.uv);
         for (std::size_t l = 0; l < W; ++l) {
             const as_progressive_sampler<float> S(sc[l].light, sc[l].p);
             const light_sample<float> ls = S.sample({us[l][0], us[l][1]});
@@ -407,6 +439,14 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
             const float ps = S.pdf(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]});
             if (std::abs(dot(ls.wi, sc[l].light.n)) > 1e-2f)
                 REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-4 * std::abs(double(ps)));
+            // the inverse from the packet's own direction and uv, against the scalar one of the same inputs
+            const light_inverse<float> is = S.invert(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]},
+                                                     vec2<float>{lv.uv.x[l], lv.uv.y[l]});
+            REQUIRE(bool(iv.valid[l]) == bool(is.valid));
+            if (is.valid) {
+                REQUIRE(std::abs(iv.u.x[l] - is.u.x) <= 1e-3f);
+                REQUIRE(std::abs(iv.u.y[l] - is.u.y) <= 1e-3f);
+            }
             ++checked;
         }
     }

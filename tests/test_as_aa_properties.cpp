@@ -12,9 +12,9 @@ TEST_CASE("as-progressive passes every property check (double)", "[as][propertie
     require_properties<double>(as_progressive_adapter{});
 }
 TEST_CASE("as-progressive passes every property check (float)", "[as][properties]") {
-    // invert(wi, uv): AS takes the hit of a float direction in float (SR in double), which near
-    // the foot of a grazing point leaves a few round trips off where the sample's own wi and uv
-    // would fix u (rectsample-stress: 5 of 97 000 in glancing-over, none elsewhere)
+    // invert(wi, uv): near the foot of a grazing point AS's float cdf leaves a few round trips off
+    // where the sample's own wi and uv would fix u (rectsample-stress, 10^6 per category: 11 in
+    // glancing-over, none elsewhere); at most the 0.01% SR's issue asks of a float inverse
     expectations e = float_direction_limits();
     e.inverse_uv_off_1e3 = 1e-4;
     require_properties<float>(as_progressive_adapter{}, e);

@@ -12,6 +12,13 @@
 namespace rectsample {
 
 namespace detail {
+/// A ray/plane hit with the foot-relative coordinates of the hit point (rect_view::wide_hit).
+template <class T>
+struct foot_hit {
+    plane_hit<T> hit;
+    T x, y;  ///< foot-relative coordinates of the hit (full precision near the foot)
+};
+
 /// The light seen from a shading point: the frame all samplers share.
 template <class T>
 struct rect_view {
@@ -81,6 +88,35 @@ struct rect_view {
         q.wi_y = VT::narrow(dw * (hw + abs(yw))) < f.h * ly;
         q.in = mask_and<M>(mask_and<M>(in_x, in_y), f.valid);
         return q;
+    }
+
+    /// The ray/plane hit as the exact inverse of the forward geometry wi ~ x ux + y uy - h nf:
+    /// the dual basis of the stored frame (which is orthonormal only to the rounding of T) and
+    /// dot products in the wide type (double for float), so that a grazing float direction
+    /// keeps the precision it has (hit() takes cos from a float dot product). For inverses and
+    /// fallback densities; `inside` is left false (each caller decides, with its tolerance).
+    foot_hit<T> wide_hit(const vec3<T>& wi) const {
+        using VT = value_traits<T>;
+        using W = wide_t<T>;
+        auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };
+        const vec3<W> wx = w(ux), wy = w(uy), nw = w(f.nf), d = w(wi);
+        const vec3<W> cx = cross(wy, nw), cy = cross(nw, wx), cz = cross(wx, wy);
+        const W det = dot(wx, cx);  // (x, y, -h) / dist = (cx.wi, cy.wi, cz.wi) / det
+        const W qx = dot(cx, d), qy = dot(cy, d), qz = -dot(cz, d);
+        const W one = W(scalar_t<W>(1)), zero = W(scalar_t<W>(0));
+        const auto front = qz * det > zero;
+        const W hw = VT::widen(select<T>(f.valid, f.h, lit<T>(1)));
+        const W iq = one / value_traits<W>::select(front, qz, one);
+        plane_hit<T> r;
+        const W xw = hw * qx * iq, yw = hw * qy * iq;
+        r.a = VT::narrow(xw - VT::widen(f.x0));
+        r.b = VT::narrow(yw - VT::widen(f.y0));
+        const W len = sqrt(dot(d, d));
+        r.t = VT::narrow(hw * len * det * iq / abs(det));  // distance along wi to the plane
+        r.cos_light = select<T>(VT::narrow(value_traits<W>::select(front, one, zero)) > lit<T>(0), lit<T>(1), lit<T>(-1)) *
+                      abs(VT::narrow(qz / (det * len)));
+        r.inside = mask_t<T>(false);
+        return {r, VT::narrow(xw), VT::narrow(yw)};
     }
 
     /// Intersect the ray p + t wi with the light's plane.

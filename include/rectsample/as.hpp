@@ -324,14 +324,24 @@ struct as_setup {
         y = as_clamp(hit.t * dot(wi, v.uy), ay.x0, ay.x1);
     }
 
+    /// The hit of wi for the inverses: coordinates from the wide hit (rect_view::wide_hit: the
+    /// float hit_xy loses a grazing direction's precision), validity from as_hit's tolerance.
+    void inverse_hit(const vec3<T>& wi, T& x, T& y, T& a, T& b, mask_t<T>& in) const {
+        const foot_hit<T> fh = v.wide_hit(wi);
+        x = as_clamp(fh.x, ax.x0, ax.x1);
+        y = as_clamp(fh.y, ay.x0, ay.x1);
+        a = as_clamp(fh.hit.a, lit<T>(0), ax.len);
+        b = as_clamp(fh.hit.b, lit<T>(0), ay.len);
+        in = as_hit(v, wi).inside;
+    }
+
     /// The point with rectangle parameters uv seen along wi, each coordinate from whichever input
     /// resolves it (rect_view::at_uv): foot-relative (x, y), corner-relative (a, b); `in` as at_uv.
-    RECTSAMPLE_AS_INLINE void uv_xy(const vec3<T>& wi, const vec2<T>& uv, T& x, T& y, T& a, T& b, mask_t<T>& in) const {
+    void uv_xy(const vec3<T>& wi, const vec2<T>& uv, T& x, T& y, T& a, T& b, mask_t<T>& in) const {
         const auto q = v.at_uv(uv);
-        T xh, yh;
-        hit_xy(as_hit(v, wi), wi, xh, yh);
-        x = as_clamp(as_sel<T>(q.wi_x, xh, q.x), ax.x0, ax.x1);
-        y = as_clamp(as_sel<T>(q.wi_y, yh, q.y), ay.x0, ay.x1);
+        const foot_hit<T> fh = v.wide_hit(wi);
+        x = as_clamp(as_sel<T>(q.wi_x, fh.x, q.x), ax.x0, ax.x1);
+        y = as_clamp(as_sel<T>(q.wi_y, fh.y, q.y), ay.x0, ay.x1);
         a = as_clamp(q.a, lit<T>(0), ax.len);
         b = as_clamp(q.b, lit<T>(0), ay.len);
         in = q.in;
@@ -385,11 +395,10 @@ public:
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
-        T x, y;
-        s_.hit_xy(h, wi, x, y);
-        const T a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len), b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
-        return invert_at(x, y, a, b, h.inside);
+        T x, y, a, b;
+        mask in;
+        s_.inverse_hit(wi, x, y, a, b, in);
+        return invert_at(x, y, a, b, in);
     }
     /// The u of the point with rectangle parameters uv seen along wi (both from a sample, or from
     /// a ray that hit the light; sr_sampler::invert(wi, uv)): free of the direction's resolution.
@@ -506,11 +515,12 @@ public:
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         T x, y, a, b, i, j;
+        mask in;
+        s_.inverse_hit(wi, x, y, a, b, in);
         cell cx, cy;
-        locate(h, wi, x, y, a, b, i, j, cx, cy);
-        return invert_in(x, y, a, b, i, j, cx, cy, h.inside);
+        locate(x, y, a, b, i, j, cx, cy);
+        return invert_in(x, y, a, b, i, j, cx, cy, in);
     }
     /// The u of the point with rectangle parameters uv seen along wi (as_progressive_sampler::invert(wi, uv)).
     light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {

@@ -481,7 +481,7 @@ public:
         M ok = in;
         const M fallback = mask_and<M>(in, mask_or<M>(taylor_, ident_));
         if (any_of<T>(fallback)) {  // densities that depend on the hit: the precise one
-            const foot_hit fh = wide_hit(wi);
+            const detail::foot_hit<T> fh = v_.wide_hit(wi);
             const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * lxo_ * lyo_);
             const T x = clamp(fh.x * k_, x0_, x1_);
             const T Ds = x * x + h2_;
@@ -497,7 +497,7 @@ public:
 
     /// The u with sample(u).wi == wi (u in [0,1)^2; valid false when wi misses the light).
     light_inverse<T> invert(const vec3<T>& wi) const {
-        const foot_hit fh = wide_hit(wi);
+        const detail::foot_hit<T> fh = v_.wide_hit(wi);
         return invert_at(fh.hit.a, fh.hit.b, fh.x, fh.y, inside(fh.hit));
     }
 
@@ -509,7 +509,7 @@ public:
     /// included; invert(wi) alone is limited by the direction's resolution (docs/methods/sr.md).
     light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
         const auto q = v_.at_uv(uv);
-        const foot_hit fh = wide_hit(wi);
+        const detail::foot_hit<T> fh = v_.wide_hit(wi);
         return invert_at(q.a, q.b, select<T>(q.wi_x, fh.x, q.x), select<T>(q.wi_y, fh.y, q.y),
                          mask_and<mask_t<T>>(valid_, q.in));
     }
@@ -600,37 +600,6 @@ private:
             detail::store_records(reinterpret_cast<float*>(out + i), f, r.valid);
         }
         return i;
-    }
-    /// The ray/plane hit as the exact inverse of the forward geometry wi ~ x ux + y uy - h nf:
-    /// the dual basis of the stored frame (which is orthonormal only to the rounding of T) and
-    /// dot products in the wide type (double for float), so that a grazing float direction
-    /// keeps the precision it has (rect_view::hit takes cos from a float dot product).
-    struct foot_hit {
-        detail::plane_hit<T> hit;
-        T x, y;  ///< foot-relative coordinates of the hit (full precision near the foot)
-    };
-    foot_hit wide_hit(const vec3<T>& wi) const {
-        using VT = value_traits<T>;
-        using W = wide_t<T>;
-        auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };
-        const vec3<W> ux = w(v_.ux), uy = w(v_.uy), nf = w(v_.f.nf), d = w(wi);
-        const vec3<W> cx = cross(uy, nf), cy = cross(nf, ux), cz = cross(ux, uy);
-        const W det = dot(ux, cx);  // (x, y, -h) / dist = (cx.wi, cy.wi, cz.wi) / det
-        const W qx = dot(cx, d), qy = dot(cy, d), qz = -dot(cz, d);
-        const W one = W(scalar_t<W>(1)), zero = W(scalar_t<W>(0));
-        const auto front = qz * det > zero;
-        const W hw = VT::widen(select<T>(v_.f.valid, v_.f.h, lit<T>(1)));
-        const W iq = one / value_traits<W>::select(front, qz, one);
-        detail::plane_hit<T> r;
-        const W xw = hw * qx * iq, yw = hw * qy * iq;
-        r.a = VT::narrow(xw - VT::widen(v_.f.x0));
-        r.b = VT::narrow(yw - VT::widen(v_.f.y0));
-        const W len = sqrt(dot(d, d));
-        r.t = VT::narrow(hw * len * det * iq / abs(det));  // distance along wi to the plane
-        r.cos_light = select<T>(VT::narrow(value_traits<W>::select(front, one, zero)) > lit<T>(0), lit<T>(1), lit<T>(-1)) *
-                      abs(VT::narrow(qz / (det * len)));
-        r.inside = mask_t<T>(false);  // (inside() decides, with its tolerance)
-        return {r, VT::narrow(xw), VT::narrow(yw)};
     }
     /// The frame built in a local and copied: the out-of-line make_local_frame then never sees
     /// this object's address, so the compiler may drop setup work a caller does not use (e.g.
