@@ -61,8 +61,14 @@ void run(const std::uint8_t* data, std::size_t size) {
             check(std::isfinite(q) && q >= 0);
             check(std::isfinite(s.pdf(ls.wi)));
             if constexpr (std::decay_t<decltype(adapter)>::has_inverse) {
-                const auto iu = s.invert(w);
-                check(std::isfinite(iu.u.x) && std::isfinite(iu.u.y) && iu.u.x >= 0 && iu.u.x < 1 && iu.u.y >= 0 && iu.u.y < 1);
+                auto in_unit = [](const auto& iv) {
+                    return std::isfinite(iv.u.x) && std::isfinite(iv.u.y) && iv.u.x >= 0 && iv.u.x < 1 && iv.u.y >= 0 &&
+                           iv.u.y < 1;
+                };
+                check(in_unit(s.invert(w)));
+                // the inverse from a direction and rectangle parameters: arbitrary ones, and the sample's
+                check(in_unit(s.invert(w, u)));
+                check(in_unit(s.invert(ls.wi, ls.uv)));
             }
         });
     const T om = solid_angle(r.value, p);
