@@ -504,9 +504,9 @@ public:
     /// The u of the point with rectangle parameters uv, seen in direction wi (both from a sample,
     /// or from a ray that hit the light): each coordinate from whichever input resolves it
     /// (rect_view::at_uv: a float wi near the foot of a grazing point, a float uv on a small or
-    /// distant light). The
-    /// round trip invert(s.wi, s.uv) of a sample s returns its u in every stress category, float
-    /// included; invert(wi) alone is limited by the direction's resolution (docs/methods/sr.md).
+    /// distant light). The round trip invert(s.wi, s.uv) of a sample s returns its u in every
+    /// stress category, float included; invert(wi) alone is limited by the direction's
+    /// resolution (docs/methods/sr.md).
     light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
         const auto q = v_.at_uv(uv);
         const detail::foot_hit<T> fh = v_.wide_hit(wi);
