@@ -68,13 +68,18 @@ struct rect_view {
         T a, b, x, y;
         mask_t<T> wi_x, wi_y, in;
     };
+    /// uv within rounding of [0,1]^2 (a / lx rounded up at the far edge counts as on the light;
+    /// NaN does not), and the frame valid.
+    RECTSAMPLE_INLINE mask_t<T> uv_on_light(const vec2<T>& uv) const {
+        using M = mask_t<T>;
+        const T one = lit<T>(1), tol = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon());
+        const M in_x = mask_and<M>(uv.x >= -tol, uv.x <= one + tol), in_y = mask_and<M>(uv.y >= -tol, uv.y <= one + tol);
+        return mask_and<M>(mask_and<M>(in_x, in_y), f.valid);
+    }
     RECTSAMPLE_INLINE uv_point at_uv(const vec2<T>& uv_in) const {
         using VT = value_traits<T>;
         using W = wide_t<T>;
-        using M = mask_t<T>;
-        // uv within rounding of [0,1]^2 (a / lx rounded up at the far edge) counts as on the light
-        const T zero = lit<T>(0), one = lit<T>(1), tol = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon());
-        const M in_x = mask_and<M>(uv_in.x >= -tol, uv_in.x <= one + tol), in_y = mask_and<M>(uv_in.y >= -tol, uv_in.y <= one + tol);
+        const T zero = lit<T>(0), one = lit<T>(1);
         const vec2<T> uv{clamp(uv_in.x, zero, one), clamp(uv_in.y, zero, one)};
         uv_point q;
         q.a = uv.x * lx;
@@ -86,7 +91,7 @@ struct rect_view {
         q.y = VT::narrow(yw);
         q.wi_x = VT::narrow(dw * (hw + abs(xw))) < f.h * lx;
         q.wi_y = VT::narrow(dw * (hw + abs(yw))) < f.h * ly;
-        q.in = mask_and<M>(mask_and<M>(in_x, in_y), f.valid);
+        q.in = uv_on_light(uv_in);
         return q;
     }
 
@@ -142,7 +147,7 @@ struct rect_view {
 template <class T> RECTSAMPLE_INLINE light_inverse<T> uv_inverse(const rect_view<T>& v, const vec2<T>& uv) {
     const T zero = lit<T>(0), top = lit<T>(one_minus_epsilon<T>());
     light_inverse<T> r;
-    r.valid = v.at_uv(uv).in;
+    r.valid = v.uv_on_light(uv);
     r.u = select(r.valid, vec2<T>{clamp(uv.x, zero, top), clamp(uv.y, zero, top)}, vec2<T>{zero, zero});
     return r;
 }

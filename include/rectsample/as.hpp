@@ -324,27 +324,30 @@ struct as_setup {
         y = as_clamp(hit.t * dot(wi, v.uy), ay.x0, ay.x1);
     }
 
-    /// The hit of wi for the inverses: coordinates from the wide hit (rect_view::wide_hit: the
-    /// float hit_xy loses a grazing direction's precision), validity from as_hit's tolerance.
-    void inverse_hit(const vec3<T>& wi, T& x, T& y, T& a, T& b, mask_t<T>& in) const {
+    /// A point for the inverses, clamped onto the light: foot-relative (x, y), corner-relative
+    /// (a, b), and whether it is one.
+    struct inverse_point {
+        T x, y, a, b;
+        mask_t<T> in;
+    };
+    RECTSAMPLE_AS_INLINE inverse_point on_light(const T& x, const T& y, const T& a, const T& b, const mask_t<T>& in) const {
+        return {as_clamp(x, ax.x0, ax.x1), as_clamp(y, ay.x0, ay.x1), as_clamp(a, lit<T>(0), ax.len),
+                as_clamp(b, lit<T>(0), ay.len), in};
+    }
+
+    /// The point wi hits: coordinates from the wide hit (rect_view::wide_hit: the float hit_xy
+    /// loses a grazing direction's precision), validity from as_hit's tolerance.
+    inverse_point hit_point(const vec3<T>& wi) const {
         const foot_hit<T> fh = v.wide_hit(wi);
-        x = as_clamp(fh.x, ax.x0, ax.x1);
-        y = as_clamp(fh.y, ay.x0, ay.x1);
-        a = as_clamp(fh.hit.a, lit<T>(0), ax.len);
-        b = as_clamp(fh.hit.b, lit<T>(0), ay.len);
-        in = as_hit(v, wi).inside;
+        return on_light(fh.x, fh.y, fh.hit.a, fh.hit.b, as_hit(v, wi).inside);
     }
 
     /// The point with rectangle parameters uv seen along wi, each coordinate from whichever input
-    /// resolves it (rect_view::at_uv): foot-relative (x, y), corner-relative (a, b); `in` as at_uv.
-    void uv_xy(const vec3<T>& wi, const vec2<T>& uv, T& x, T& y, T& a, T& b, mask_t<T>& in) const {
+    /// resolves it (rect_view::at_uv); `in` as at_uv.
+    inverse_point point_at(const vec3<T>& wi, const vec2<T>& uv) const {
         const auto q = v.at_uv(uv);
         const foot_hit<T> fh = v.wide_hit(wi);
-        x = as_clamp(as_sel<T>(q.wi_x, fh.x, q.x), ax.x0, ax.x1);
-        y = as_clamp(as_sel<T>(q.wi_y, fh.y, q.y), ay.x0, ay.x1);
-        a = as_clamp(q.a, lit<T>(0), ax.len);
-        b = as_clamp(q.b, lit<T>(0), ay.len);
-        in = q.in;
+        return on_light(as_sel<T>(q.wi_x, fh.x, q.x), as_sel<T>(q.wi_y, fh.y, q.y), q.a, q.b, q.in);
     }
 };
 
@@ -394,32 +397,22 @@ public:
     }
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
-    light_inverse<T> invert(const vec3<T>& wi) const {
-        T x, y, a, b;
-        mask in;
-        s_.inverse_hit(wi, x, y, a, b, in);
-        return invert_at(x, y, a, b, in);
-    }
+    light_inverse<T> invert(const vec3<T>& wi) const { return invert_at(s_.hit_point(wi)); }
     /// The u of the point with rectangle parameters uv seen along wi (both from a sample, or from
     /// a ray that hit the light; sr_sampler::invert(wi, uv)): free of the direction's resolution.
-    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
-        T x, y, a, b;
-        mask in;
-        s_.uv_xy(wi, uv, x, y, a, b, in);
-        return invert_at(x, y, a, b, in);
-    }
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return invert_at(s_.point_at(wi, uv)); }
 
     /// Which dimensions fell back to uniform (for tests and the study).
     mask uniform_x() const { return s_.ax.uniform; }
     mask uniform_y() const { return s_.ay.uniform; }
 
 private:
-    light_inverse<T> invert_at(const T& x, const T& y, const T& a, const T& b, const mask& valid) const {
+    light_inverse<T> invert_at(const typename detail::as_setup<T>::inverse_point& q) const {
         const T top = lit<T>(one_minus_epsilon<T>());
         light_inverse<T> r;
-        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, x, a), lit<T>(0), top),
-               detail::as_clamp(detail::as_axis_cdf(s_.ay, y, b), lit<T>(0), top)};
-        r.valid = valid;
+        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, q.x, q.a), lit<T>(0), top),
+               detail::as_clamp(detail::as_axis_cdf(s_.ay, q.y, q.b), lit<T>(0), top)};
+        r.valid = q.in;
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
     }
@@ -514,24 +507,9 @@ public:
     }
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
-    light_inverse<T> invert(const vec3<T>& wi) const {
-        T x, y, a, b, i, j;
-        mask in;
-        s_.inverse_hit(wi, x, y, a, b, in);
-        cell cx, cy;
-        locate(x, y, a, b, i, j, cx, cy);
-        return invert_in(x, y, a, b, i, j, cx, cy, in);
-    }
+    light_inverse<T> invert(const vec3<T>& wi) const { return invert_at(s_.hit_point(wi)); }
     /// The u of the point with rectangle parameters uv seen along wi (as_progressive_sampler::invert(wi, uv)).
-    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const {
-        T x, y, a, b;
-        mask in;
-        s_.uv_xy(wi, uv, x, y, a, b, in);
-        T i, j;
-        cell cx, cy;
-        locate(x, y, a, b, i, j, cx, cy);
-        return invert_in(x, y, a, b, i, j, cx, cy, in);
-    }
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return invert_at(s_.point_at(wi, uv)); }
 
     mask uniform_x() const { return s_.ax.uniform; }
     mask uniform_y() const { return s_.ay.uniform; }
@@ -611,15 +589,17 @@ private:
         cy = edges(s_.ay, j, nty_);
     }
 
-    /// u from the point's cell (i, j) and its position in the cell.
-    light_inverse<T> invert_in(const T& x, const T& y, const T& a, const T& b, const T& i, const T& j, const cell& cx,
-                               const cell& cy, const mask& valid) const {
+    /// u of the point: its cell (i, j) and its position in the cell.
+    light_inverse<T> invert_at(const typename detail::as_setup<T>::inverse_point& q) const {
+        T i, j;
+        cell cx, cy;
+        locate(q.x, q.y, q.a, q.b, i, j, cx, cy);
         const T top = lit<T>(one_minus_epsilon<T>());
-        const T fx = detail::as_clamp(in_cell(s_.ax, cx, x, a), lit<T>(0), top);
-        const T fy = detail::as_clamp(in_cell(s_.ay, cy, y, b), lit<T>(0), top);
+        const T fx = detail::as_clamp(in_cell(s_.ax, cx, q.x, q.a), lit<T>(0), top);
+        const T fy = detail::as_clamp(in_cell(s_.ay, cy, q.y, q.b), lit<T>(0), top);
         light_inverse<T> r;
         r.u = {detail::as_clamp((i + fx) / ntx_, lit<T>(0), top), detail::as_clamp((j + fy) / nty_, lit<T>(0), top)};
-        r.valid = valid && this->valid();
+        r.valid = q.in && valid();
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
     }

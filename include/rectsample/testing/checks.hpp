@@ -18,7 +18,6 @@
 #include <cstdlib>
 #include <cstdint>
 #include <limits>
-#include <type_traits>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -368,20 +367,19 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             if (!(dir_err <= 1e-3L)) ++rep.pdf_dir_off_1e3;
             // (6) round trip
             if constexpr (Adapter::has_inverse) {
+                // the larger of the two coordinates' errors in u; invalid counts as off
+                auto u_off = [&](const auto& iv, ld tol) {
+                    const ld d = std::max(std::abs(static_cast<ld>(iv.u.x) - static_cast<ld>(u.x)),
+                                          std::abs(static_cast<ld>(iv.u.y) - static_cast<ld>(u.y)));
+                    return !static_cast<bool>(iv.valid) || !(d <= tol);
+                };
                 ++rep.inverse_tested;
-                const auto iu = s.invert(ls.wi);
-                const ld du = std::max(std::abs(static_cast<ld>(iu.u.x) - static_cast<ld>(u.x)),
-                                       std::abs(static_cast<ld>(iu.u.y) - static_cast<ld>(u.y)));
-                if (!static_cast<bool>(iu.valid) || !(du <= 1e-3L)) ++rep.inverse_off_1e3;
+                if (u_off(s.invert(ls.wi), 1e-3L)) ++rep.inverse_off_1e3;
                 if constexpr (detail::has_uv_inverse<decltype(s), decltype(ls)>::value) {
                     ++rep.inverse_uv_tested;
-                    const auto iv = s.invert(ls.wi, ls.uv);
-                    const ld dv = std::max(std::abs(static_cast<ld>(iv.u.x) - static_cast<ld>(u.x)),
-                                           std::abs(static_cast<ld>(iv.u.y) - static_cast<ld>(u.y)));
-                    if (!static_cast<bool>(iv.valid) || !(dv <= 1e-3L)) {
-                        const auto ev = ref.invert(vec_cast<ld>(ls.wi), vec2<ld>{static_cast<ld>(ls.uv.x), static_cast<ld>(ls.uv.y)});
-                        const ld de = std::max(std::abs(ev.u.x - static_cast<ld>(u.x)), std::abs(ev.u.y - static_cast<ld>(u.y)));
-                        if (static_cast<bool>(ev.valid) && de <= 1e-4L) ++rep.inverse_uv_off_1e3;
+                    if (u_off(s.invert(ls.wi, ls.uv), 1e-3L)) {
+                        const vec2<ld> uv{static_cast<ld>(ls.uv.x), static_cast<ld>(ls.uv.y)};
+                        if (!u_off(ref.invert(vec_cast<ld>(ls.wi), uv), 1e-4L)) ++rep.inverse_uv_off_1e3;
                         else ++rep.inverse_uv_unresolvable;
                     }
                 }
