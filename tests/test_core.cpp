@@ -127,6 +127,59 @@ TEST_CASE("irradiance with the light cut by the receiver's horizon", "[analytic]
     }
 }
 
+// Independent reference for a light x in [xa, xb], y in [y0, y1] (foot-relative, y0 < 0 < y1) at
+// height h: the y integral in closed form, each term a sum of positive parts, then Gauss-Legendre
+// in x. With weight (x mx - h mz) / |q| for the receiver normal (mx, 0, mz) (its horizon x = xc
+// cuts the light along a line of constant x), or the cosine at the light (mx = 0, mz = -1).
+static ld strip_reference(ld xa, ld xb, ld y0, ld y1, ld h, ld mx, ld mz) {
+    const auto& g = detail::gauss_legendre01<16>::get();
+    ld sum = 0;
+    const int panels = 64;
+    for (int k = 0; k < panels; ++k) {
+        const ld a = xa + (xb - xa) * k / panels, b = xa + (xb - xa) * (k + 1) / panels;
+        for (std::size_t i = 0; i < 16; ++i) {
+            const ld x = a + (b - a) * g.x[i], D2 = x * x + h * h, D = std::sqrt(D2);
+            // int dy / (D^2 + y^2)^2 = [y / (D^2 + y^2) + atan(y / D) / D] / (2 D^2)
+            const ld ly = y1 - y0;
+            const ld inner = (ly * (D2 - y0 * y1) / ((D2 + y0 * y0) * (D2 + y1 * y1)) + std::atan(ly * D / (D2 + y0 * y1)) / D) / (2 * D2);
+            sum += g.w[i] * (b - a) * std::max<ld>(0, x * mx - h * mz) * h * inner;
+        }
+    }
+    return sum;
+}
+
+TEST_CASE("irradiance of a far light seen at a grazing angle: no cancellation", "[analytic]") {
+    // Lambert's edge terms are ~ 1 / d and cancel to ~ h^2 / d^4 here: before the quadrature
+    // fallback, 2.4e-2 relative error in double at d = 1000, h = 1e-3 (5e-5 in long double)
+    int cases = 0;
+    for (ld d : {30.0L, 1000.0L, 3e4L})
+        for (ld hr : {1e-1L, 1e-4L, 1e-7L}) {
+            const ld h = d * hr;
+            // light [0, 1] x [-0.5, 0.5] in z = 0, facing +z; p at (d, 0.1, h): x in [-d, 1 - d], y in [-0.6, 0.4]
+            const vec3<ld> pl{d, 0.1L, h};
+            const ld cos_ref = strip_reference(-d, 1 - d, -0.6L, 0.4L, h, 0, -1);
+            // a receiver normal whose horizon crosses the light: (mx, 0, mz) with mx x - h mz = 0 at x = 0.5 - d
+            const ld mx = -1, mz = (0.5L - d) * mx / h, nm = std::sqrt(mx * mx + mz * mz);
+            const vec3<ld> nr{mx / nm, 0, mz / nm};
+            const ld e_ref = strip_reference(-d, 1 - d, -0.6L, 0.4L, h, nr.x, nr.z);
+            const auto rl = make_rect<ld>({0, -0.5L, 0}, {1, 0, 0}, {0, 1, 0}).value;
+            const auto rd = make_rect<double>({0, -0.5, 0}, {1, 0, 0}, {0, 1, 0}).value;
+            const vec3<double> pd = vec_cast<double>(pl);
+            INFO("d = " << static_cast<double>(d) << " h = " << static_cast<double>(h));
+            REQUIRE(std::abs(cosine_weighted_solid_angle(rl, pl) - cos_ref) <= 1e-16L * cos_ref);
+            REQUIRE(std::abs(static_cast<ld>(cosine_weighted_solid_angle(rd, pd)) - cos_ref) <= 1e-13L * cos_ref);
+            REQUIRE(e_ref > 0);
+            // (the problem itself amplifies the rounding of the normal by ~d: x mx - h mz cancels
+            // near the horizon, which the rounding moves)
+            const ld cond = 64 * d;
+            REQUIRE(std::abs(projected_solid_angle(rl, pl, nr) - e_ref) <= cond * std::numeric_limits<ld>::epsilon() * e_ref);
+            REQUIRE(std::abs(static_cast<ld>(projected_solid_angle(rd, pd, vec_cast<double>(nr))) - e_ref) <=
+                    cond * std::numeric_limits<double>::epsilon() * e_ref);
+            ++cases;
+        }
+    REQUIRE(cases == 9);
+}
+
 TEST_CASE("area sampling: pdf, pdf by direction and inverse agree", "[area]") {
     const auto r = make_rect<double>({-0.5, -0.5, 1}, {0, 1, 0}, {1, 0, 0}).value;
     const area_sampler<double> s(r, vec3<double>{0.1, 0.2, 0});
