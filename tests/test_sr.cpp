@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <vector>
@@ -731,4 +732,33 @@ TEST_CASE("sr: the direction and distance are those of the returned point at the
     REQUIRE(!sb.valid());
     REQUIRE(!sb.sample({0.5f, 0.5f}).valid);
     REQUIRE(sb.sample({0.5f, 0.5f}).pdf == 0.0f);
+}
+
+TEST_CASE("sr: float Omega beside the line of an edge, in every direction", "[sr]") {
+    // light [0, 1] x [0, 2] in z = 0 (an exact frame); p beside each of its four edge lines, at
+    // distances d and heights h from 1e-7 to 1e-2, inside or outside, at several places along the
+    // edge. Before the regrouping of the triangle denominators Omega was off by up to 2.1e-2.
+    const auto lf = make_rect<float>({0, 0, 0}, {1, 0, 0}, {0, 2, 0}).value;
+    const rect<LD> ll = rect_cast<LD>(lf);
+    LD worst = 0;
+    int n = 0;
+    for (float d : {-1e-2f, -1e-4f, -1e-6f, 1e-7f, 1e-6f, 1e-4f, 1e-2f})
+        for (float h : {1e-7f, 1e-6f, 1e-5f, 1e-3f, 1e-2f})
+            for (float t : {0.03f, 0.5f, 0.91f})
+                for (int edge = 0; edge < 4; ++edge) {
+                    vec3<float> p{};
+                    if (edge == 0) p = {1 + d, 2 * t, h};  // beside x = 1 (d > 0: outside)
+                    if (edge == 1) p = {-d, 2 * t, h};     // beside x = 0
+                    if (edge == 2) p = {t, 2 + d, h};      // beside y = 2
+                    if (edge == 3) p = {t, -d, h};         // beside y = 0
+                    const LD want = solid_angle(ll, vec_cast<LD>(p));
+                    if (!(want > 0)) continue;
+                    const LD got = sr_sampler<float>(lf, p).solid_angle();
+                    INFO("edge " << edge << " d " << d << " h " << h << " t " << t);
+                    worst = std::max(worst, rel_err(got, want));
+                    REQUIRE(rel_err(got, want) <= 2e-5L);
+                    ++n;
+                }
+    std::cout << "[sr float Omega beside edges] " << n << " points, worst relative error " << static_cast<double>(worst) << "\n";
+    REQUIRE(n > 350);
 }

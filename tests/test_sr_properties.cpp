@@ -46,3 +46,29 @@ TEST_CASE("sr-nofix (the textbook map): finite everywhere, its failures counted"
         REQUIRE(r.nan_pdf + r.inf_pdf + r.negative_pdf + r.nan_point == 0);
     }
 }
+
+// Beyond the bank (docs/testing.md): points near the line of an edge. With axis-aligned lights
+// (a frame every precision holds exactly) the float pdf and map must be as exact as in the bank;
+// before the triangle denominators were regrouped near edge lines, 0.58% of the float samples
+// had a pdf off by > 1e-2 (Omega off by up to 2.1e-2) and 0.1% of `elongated`'s.
+TEST_CASE("sr, sr-cos: float pdf and map near the line of an edge (axis-aligned lights)", "[sr][properties]") {
+    stress_options opt;
+    opt.axis_aligned = true;
+    opt.configs = 1000;
+    for (category c : {category::near_edge, category::elongated}) {
+        const stress_report r = run_stress<float>(sr_adapter{}, c, opt);
+        const stress_report rc = run_stress<float>(sr_cos_adapter{}, c, opt);
+        for (const stress_report* q : {&r, &rc}) {
+            INFO(format_table(q, 1));
+            std::cout << "[" << q->method << " float " << q->category << ", axis-aligned] " << q->valid_samples
+                      << " valid samples: pdf off > 1e-2 " << q->pdf_off_1e2 << ", point off map " << q->map_off_1e3
+                      << ", bias flags " << q->bias_flags_solid_angle + q->bias_flags_cosine + q->bias_flags_irradiance
+                      << " of " << q->bias_configs << "\n";
+            REQUIRE(q->valid_samples > 200000);
+            REQUIRE(q->hard_failures() == 0);
+            REQUIRE(q->pdf_off_1e2 == 0);
+            REQUIRE(q->map_off_1e3 == 0);
+            REQUIRE(q->bias_flags_solid_angle + q->bias_flags_cosine + q->bias_flags_irradiance == 0);
+        }
+    }
+}

@@ -14,13 +14,16 @@
 namespace {
 void usage(std::FILE* out) {
     std::fprintf(out,
-                 "usage: rectsample-stress [--method M] [--precision float|double] [--category C|all]\n"
-                 "                         [--count N] [--samples-per-config K] [--bias-configs B] [--seed S] [--json]\n"
+                 "usage: rectsample-stress [--method M] [--precision float|double] [--category C|all|extended]\n"
+                 "                         [--count N] [--samples-per-config K] [--bias-configs B] [--seed S]\n"
+                 "                         [--axis-aligned] [--json]\n"
                  "  M: ");
     for (const auto& m : rectsample::tools::method_names()) std::fprintf(out, "%s ", m.c_str());
     std::fprintf(out,
-                 "\n  C: typical glancing-outside glancing-over tiny huge all\n"
-                 "  N: samples per category (default 1000000), drawn K per configuration (default 500)\n");
+                 "\n  C: typical glancing-outside glancing-over tiny huge (all: these five, the stress bank)\n"
+                 "     elongated near-edge far far-grazing mixed (extended: these five, beyond the bank)\n"
+                 "  N: samples per category (default 1000000), drawn K per configuration (default 500)\n"
+                 "  --axis-aligned: every light in a plane z = const with edges along x and y (an exact frame)\n");
 }
 bool parse_count(const char* s, long long& out) {
     char* end = nullptr;
@@ -35,7 +38,7 @@ int main(int argc, char** argv) {
     using namespace rectsample::testing;
     std::string method = "area", precision = "float", cat = "all";
     long long count = 1000000, per = 500, bias_configs = 48, seed = 1;
-    bool json = false;
+    bool json = false, axis_aligned = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> const char* {
@@ -60,11 +63,13 @@ int main(int argc, char** argv) {
         else if (a == "--bias-configs") number(bias_configs);
         else if (a == "--seed") number(seed);
         else if (a == "--json") json = true;
+        else if (a == "--axis-aligned") axis_aligned = true;
         else if (a == "--help" || a == "-h") { usage(stdout); return 0; }
         else { std::fprintf(stderr, "rectsample-stress: unknown argument %s\n", a.c_str()); usage(stderr); return 2; }
     }
     std::vector<category> cats;
     if (cat == "all") cats.assign(all_categories.begin(), all_categories.end());
+    else if (cat == "extended") cats.assign(extended_categories.begin(), extended_categories.end());
     else {
         category c;
         if (!parse_category(cat, c)) { std::fprintf(stderr, "rectsample-stress: unknown category %s\n", cat.c_str()); return 2; }
@@ -79,6 +84,7 @@ int main(int argc, char** argv) {
     opt.configs = static_cast<int>((count + opt.samples - 1) / opt.samples);
     opt.bias_configs = static_cast<int>(bias_configs);
     opt.seed = static_cast<std::uint64_t>(seed);
+    opt.axis_aligned = axis_aligned;
     std::vector<stress_report> reports;
     const bool known = rectsample::tools::with_method(method, [&](const auto& adapter) {
         for (category c : cats)
@@ -97,7 +103,8 @@ int main(int argc, char** argv) {
         std::cout << "]\n";
     } else {
         std::cout << "rectsample-stress --method " << method << " --precision " << precision << " (" << opt.configs
-                  << " configurations x " << opt.samples << " samples per category, seed " << seed << ")\n\n"
+                  << " configurations x " << opt.samples << " samples per category, seed " << seed
+                  << (axis_aligned ? ", axis-aligned lights" : "") << ")\n\n"
                   << format_table(reports.data(), reports.size());
         std::cout << (hard ? "\nHARD FAILURES: " + std::to_string(hard) + "\n" : "\nno hard failures\n");
     }

@@ -16,7 +16,8 @@
 // S_+- = sin(theta_+-/2), K_+- = cos(beta1 - theta_+-/2): half angles only, each computed
 // from the side where it is small, from one sincos of u Omega / 2 per sample. The second
 // component (Urena's second step: the sine of the elevation uniform) is evaluated through 1 + h_v and
-// 1 - h_v, both sums of positive terms.
+// 1 - h_v, both sums of positive terms. Near the line of an edge, between its corners, the
+// VOS denominators of Omega and of the strips are regrouped so that they do not cancel.
 #pragma once
 
 #include "area.hpp"
@@ -128,17 +129,27 @@ template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T
 /// VOS denominator of the triangle (corner_a, corner_b, +-e_x) for the strip beyond a light
 /// edge: X is the signed distance of the edge from the foot, away from the light (-x0 or x1),
 /// ra, rb the distances to its two corners, Ds = X^2 + h^2, bb = B0^2 B1^2, hyy = h^2 + y0 y1.
-/// Terms without cancellation: |a||b| + a.b = |a x b|^2 / (|a||b| - a.b) when a.b < 0, and for
-/// X < 0, (ra + X)(rb + X) = B0^2 B1^2 / ((ra - X)(rb - X)); one division either way.
+/// It is S + X (ra + rb) with S = |a||b| + a.b, taken without cancellation as |a x b|^2 /
+/// (|a||b| - a.b) when a.b < 0. For X < 0 that sum cancels where the strip is seen from far along
+/// it (S ~ -X (ra + rb) ~ 2 X^2), and the other form, (ra + X)(rb + X) + hyy = B0^2 B1^2 / ((ra - X)
+/// (rb - X)) + hyy, cancels where the foot is near the edge's line between its corners (hyy < 0;
+/// measured: 0.8% off in float 6e-7 beside the edge at height 1.2e-7): of the two, the one that
+/// keeps more of its terms (2e6 random float configurations: the strip's half angle within
+/// 2.1e-7 rad, against 0.77 rad for either form alone). One division for both.
 template <class T> RECTSAMPLE_SR_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
                               const T& bb, const T& y0y1) {
     const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
-    const mask_t<T> xpos = X >= lit<T>(0), dpos = d >= lit<T>(0);
-    const T num = select<T>(xpos, ly * ly * Ds, bb);
-    const T den = select<T>(xpos, select<T>(dpos, one, vmax(nn - d, lit<T>(std::numeric_limits<scalar_t<T>>::min()))),
-                            (ra - X) * (rb - X));
-    const T q = num / den;
-    return select<T>(xpos, select<T>(dpos, nn + d, q) + X * (ra + rb), q + hyy);
+    const mask_t<T> dpos = d >= lit<T>(0);
+    const T A = (ra - X) * (rb - X);
+    const T Bd = select<T>(dpos, one, vmax(nn - d, lit<T>(std::numeric_limits<scalar_t<T>>::min())));
+    const T inv = one / (A * Bd);
+    const T S = select<T>(dpos, nn + d, ly * ly * Ds * A * inv);
+    const T w = X * (ra + rb);
+    const T n = S + w;
+    const T q = bb * Bd * inv;
+    const T o = q + hyy;
+    const mask_t<T> use_o = mask_and<mask_t<T>>(X < lit<T>(0), abs(o) * (S - w) >= abs(n) * (q + abs(hyy)));
+    return select<T>(use_o, o, n);
 }
 /// 1 + h_v and 1 - h_v (times r0 r1) for the second component at abscissa with D^2 = Ds:
 /// Urena et al.'s second component rewritten as sums of positive terms. y0 + y1 >= 0 (the caller mirrors).
@@ -168,6 +179,42 @@ template <class T> T elevation_diff(const T& ya, const T& ra, const T& yb, const
     const T same_v = Ds * dy * (ya + yb) / (select<T>(same, den, lit<T>(1)) * ra * rb);
     return select<T>(same, same_v, ya / ra - yb / rb);
 }
+/// The two triangle denominators of rect_half_angle regrouped about the pair of corners of an
+/// edge whose line passes near the foot, between them (rect_half_angle's comment): each part
+/// without cancellation. my, mx: what x_k^2 + h^2 (y_k^2 + h^2) must stay below for that edge.
+template <class T>
+RECTSAMPLE_COLD void regroup_near_edges(T xa, T xb, T y0, T y1, T h2, T ra0, T ra1, T rb0, T rb1, T my, T mx, T& D1, T& D2) {
+    using M = mask_t<T>;
+    const T zero = lit<T>(0);
+    const T D0s = xa * xa + h2, D1s = xb * xb + h2, B0s = y0 * y0 + h2, B1s = y1 * y1 + h2;
+    const T y0y1 = y0 * y1, x0x1 = xa * xb;
+    const T d_a0b0 = x0x1 + B0s, d_b0b1 = D1s + y0y1, d_a0a1 = D0s + y0y1, d_b1a1 = x0x1 + B1s;
+    const M y_in = y0y1 < zero, x_in = x0x1 < zero;
+    const M near_l = mask_and<M>(y_in, D0s < my), near_r = mask_and<M>(y_in, D1s < my);
+    const M near_b = mask_and<M>(x_in, B0s < mx), near_t = mask_and<M>(x_in, B1s < mx);
+    const T ly = y1 - y0, lx = xb - xa, dy2 = y1 * y1 - y0 * y0, dx2 = xb * xb - xa * xa;
+    // |a||b| + a.b of a pair differing in one coordinate by l (|a x b|^2 = l^2 Ds)
+    const auto pair_sum = [&](const T& ra, const T& rb, const T& dot, const T& l, const T& Ds) {
+        return select<T>(dot < zero, l * l * Ds / (ra * rb - dot), ra * rb + dot);
+    };
+    // a_k |b| + b_k |a| for the coordinate in which they differ (a_k < 0 < b_k: (b_k^2 |a|^2 -
+    // a_k^2 |b|^2) / (b_k |a| - a_k |b|) with b_k^2 |a|^2 - a_k^2 |b|^2 = Ds (b_k^2 - a_k^2))
+    const auto comp_sum = [&](const T& ak, const T& bk, const T& ra, const T& rb, const T& Ds, const T& d2) {
+        return select<T>(ak * bk < zero, Ds * d2 / (bk * ra - ak * rb), ak * rb + bk * ra);
+    };
+    // triangle 1 (a0, b0, b1): about the right edge (b0, b1), or the bottom edge (a0, b0)
+    const T Gr = pair_sum(rb0, rb1, d_b0b1, ly, D1s), Yr = comp_sum(y0, y1, rb0, rb1, D1s, dy2);
+    const T D1r = ra0 * Gr + ((x0x1 + h2) * (rb0 + rb1) + y0 * Yr);
+    const T Gb = pair_sum(ra0, rb0, d_a0b0, lx, B0s), Xb = comp_sum(xa, xb, ra0, rb0, B0s, dx2);
+    const T D1b = rb1 * Gb + (xb * Xb + (y0y1 + h2) * (ra0 + rb0));
+    // triangle 2 (a0, b1, a1): about the left edge (a0, a1), or the top edge (a1, b1)
+    const T Gl = pair_sum(ra0, ra1, d_a0a1, ly, D0s), Yl = comp_sum(y0, y1, ra0, ra1, D0s, dy2);
+    const T D2l = rb1 * Gl + ((x0x1 + h2) * (ra0 + ra1) + y1 * Yl);
+    const T Gt = pair_sum(ra1, rb1, d_b1a1, lx, B1s), Xt = comp_sum(xa, xb, ra1, rb1, B1s, dx2);
+    const T D2t = ra0 * Gt + (xa * Xt + (y0y1 + h2) * (ra1 + rb1));
+    D1 = select<T>(near_r, D1r, select<T>(near_b, D1b, D1));
+    D2 = select<T>(near_l, D2l, select<T>(near_t, D2t, D2));
+}
 /// Solid angle of the rectangle [xa, xb] x [y0, y1] at height h with corner distances
 /// r_a0, r_a1, r_b0, r_b1: merged Van Oosterom-Strackee, (sin, cos) of Omega/2 up to a common
 /// positive factor (accurate while Omega/2 <= pi/2; the angle itself is accurate up to 2 pi).
@@ -176,8 +223,21 @@ template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, 
     const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
     const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
     // summed as trees: shorter dependency chains (measured: SR pdf 2.54x -> 2.46x of area)
-    const T D1 = (ra0 * rb0 * rb1 + d_a0b0 * rb1) + (d_a0b1 * rb0 + d_b0b1 * ra0);
-    const T D2 = (ra0 * rb1 * ra1 + d_a0b1 * ra1) + (d_a0a1 * rb1 + d_b1a1 * ra0);
+    T D1 = (ra0 * rb0 * rb1 + d_a0b0 * rb1) + (d_a0b1 * rb0 + d_b0b1 * ra0);
+    T D2 = (ra0 * rb1 * ra1 + d_a0b1 * ra1) + (d_a0a1 * rb1 + d_b1a1 * ra0);
+    // Near the line of an edge, between its corners, the two corners of that edge are seen nearly
+    // opposite and the four terms of the triangle holding it cancel (to ~ (distance to the line /
+    // corner distance)^2 of their size; measured: Omega off by 2.1e-2 in float 6.1e-7 beside an
+    // edge at height 1.2e-7, 1% at 2.6e-2 beside a 60-long edge). There the triangle's
+    // denominator is regrouped as r_c (|a||b| + a.b) + c.(a |b| + b |a|) about that pair (a, b), each
+    // part without cancellation: |a||b| + a.b = |a x b|^2 / (|a||b| - a.b), and the one cancelling
+    // component of a |b| + b |a| as (a_k^2 |b|^2 - b_k^2 |a|^2) / (a_k |b| - b_k |a|). Rare (more
+    // than 10 bits at stake): a predictable branch, out of line.
+    using M = mask_t<T>;
+    const T tau = lit<T>(0x1p-10);
+    const T xs = vmin(xa * xa, xb * xb), ys = vmin(y0 * y0, y1 * y1);  // the smaller squares: x_k^2 + h^2 is D_k^2
+    if (any_of<T>(mask_or<M>(xs + h2 < tau * ys, ys + h2 < tau * xs)))
+        regroup_near_edges(xa, xb, y0, y1, h2, ra0, ra1, rb0, rb1, tau * ys, tau * xs, D1, D2);
     return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
 }
 }  // namespace detail

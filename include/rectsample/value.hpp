@@ -21,6 +21,15 @@
 #define RECTSAMPLE_INLINE inline
 #endif
 #endif
+// A rare path kept out of line, so that it weighs on neither the code nor the registers of the
+// hot path around it.
+#ifndef RECTSAMPLE_COLD
+#if defined(__GNUC__) || defined(__clang__)
+#define RECTSAMPLE_COLD __attribute__((noinline, cold))
+#else
+#define RECTSAMPLE_COLD
+#endif
+#endif
 
 namespace rectsample {
 

@@ -34,6 +34,7 @@ struct stress_options {
     double forced_u_fraction = 0.04;  ///< draws with a coordinate forced to 0 or to the largest value below 1
     int bias_configs = 48;         ///< of those, how many also get the unbiasedness and integral checks
     int bias_samples = 4096;       ///< samples per configuration for the unbiasedness check
+    bool axis_aligned = false;     ///< lights with an exactly representable frame (stress_bank.hpp's draw)
 };
 
 /// Counts of every failure kind of stress-bank.md, for one sampler, precision and category.
@@ -243,7 +244,7 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
     const ld top_u = static_cast<ld>(one_minus_epsilon<T>());
     const ld rho = std::numeric_limits<T>::digits <= 24 ? 1e-3L : 1e-9L;  // rounding allowance in the bias check
     for (int ci = 0; ci < opt.configs; ++ci) {
-        const configuration cfg = draw(cat, g);
+        const configuration cfg = draw(cat, g, opt.axis_aligned);
         const typed_configuration<T> tc = convert<T>(cfg);
         if (!tc.ok) continue;
         ++rep.configs;

@@ -1,20 +1,26 @@
 // rectsample/testing/stress_bank.hpp - the five categories of configurations every sampler
-// must survive (typical, glancing-outside, glancing-over, tiny, huge), drawn in double.
+// must survive (typical, glancing-outside, glancing-over, tiny, huge), drawn in double; and five
+// more beyond the bank (elongated, near-edge, far, far-grazing, mixed), docs/testing.md.
 #pragma once
 
 #include "../rect.hpp"
 #include "rng.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
 
 namespace rectsample::testing {
 
-enum class category { typical, glancing_outside, glancing_over, tiny, huge };
+enum class category { typical, glancing_outside, glancing_over, tiny, huge, elongated, near_edge, far, far_grazing, mixed };
 
+/// The stress bank (stress-bank.md).
 inline constexpr std::array<category, 5> all_categories{category::typical, category::glancing_outside,
                                                         category::glancing_over, category::tiny, category::huge};
+/// Beyond the bank: configurations no target was set on, for probing (docs/testing.md).
+inline constexpr std::array<category, 5> extended_categories{category::elongated, category::near_edge, category::far,
+                                                             category::far_grazing, category::mixed};
 
 inline const char* to_string(category c) {
     switch (c) {
@@ -23,16 +29,22 @@ inline const char* to_string(category c) {
         case category::glancing_over: return "glancing-over";
         case category::tiny: return "tiny";
         case category::huge: return "huge";
+        case category::elongated: return "elongated";
+        case category::near_edge: return "near-edge";
+        case category::far: return "far";
+        case category::far_grazing: return "far-grazing";
+        case category::mixed: return "mixed";
     }
     return "?";
 }
 
 inline bool parse_category(std::string_view s, category& out) {
-    for (category c : all_categories)
-        if (s == to_string(c)) {
-            out = c;
-            return true;
-        }
+    for (const auto& list : {all_categories, extended_categories})
+        for (category c : list)
+            if (s == to_string(c)) {
+                out = c;
+                return true;
+            }
     return false;
 }
 
@@ -50,13 +62,17 @@ inline vec3<double> random_direction(pcg32& g) {
     return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-/// Draw a configuration of the given category (stress-bank.md).
-inline configuration draw(category cat, pcg32& g) {
-    const vec3<double> n = random_direction(g);
+/// Draw a configuration of the given category (stress-bank.md; the extended ones docs/testing.md).
+/// axis_aligned: the light in the plane z = const facing +z with edges along x and y, whose
+/// frame every precision represents exactly (the same draws otherwise).
+inline configuration draw(category cat, pcg32& g, bool axis_aligned = false) {
+    vec3<double> n = random_direction(g);
+    if (axis_aligned) n = {0, 0, 1};
     // an orthonormal pair perpendicular to n, randomly rotated about n
     const vec3<double> helper = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
     const vec3<double> t1 = normalize(cross(helper, n)), t2 = cross(n, t1);
-    const double rot = g.uniform(0.0, 6.283185307179586);
+    double rot = g.uniform(0.0, 6.283185307179586);
+    if (axis_aligned) rot = 0;
     const vec3<double> e1 = t1 * std::cos(rot) + t2 * std::sin(rot), e2 = cross(n, e1);
     double a = 1, b = 1;
     vec3<double> c{0, 0, 0}, p{0, 0, 0};
@@ -96,6 +112,50 @@ inline configuration draw(category cat, pcg32& g) {
             p = c + e1 * (g.uniform(-0.75, 0.75) * a) + e2 * (g.uniform(-0.75, 0.75) * b) +
                 n * (g.next_u32() & 1u ? 1.0 : -1.0);
             break;
+        case category::elongated:  // sides 1e-2..1e2 each (aspect up to 1e4), distance 1e-2..10 long sides
+            a = std::pow(10.0, g.uniform(-2.0, 2.0));
+            b = std::pow(10.0, g.uniform(-2.0, 2.0));
+            c = cube(-1, 1);
+            p = c + random_direction(g) * (std::max(a, b) * std::pow(10.0, g.uniform(-2.0, 1.0)));
+            break;
+        case category::near_edge: {  // 1e-7..1e-1 from a corner or an edge's line, height 1e-7..1e-1, in front
+            a = g.uniform(0.5, 2.0);
+            b = g.uniform(0.5, 2.0);
+            c = cube(-1, 1);
+            auto off = [&] { return std::pow(10.0, g.uniform(-7.0, -1.0)) * (g.next_u32() & 1u ? 1.0 : -1.0); };
+            const double sx = g.next_u32() & 1u ? 0.5 : -0.5, sy = g.next_u32() & 1u ? 0.5 : -0.5;
+            double al = sx * a + off(), be = sy * b + off();
+            const unsigned k = g.next_u32() % 3u;  // near a corner, or along an edge parallel to x or to y
+            if (k == 1) al = g.uniform(-0.6, 0.6) * a;
+            if (k == 2) be = g.uniform(-0.6, 0.6) * b;
+            p = c + e1 * al + e2 * be + n * std::pow(10.0, g.uniform(-7.0, -1.0));
+            break;
+        }
+        case category::far:  // sides 0.2..2 at distance 10..1e5: through the sec. 3.4 thresholds
+            a = g.uniform(0.2, 2.0);
+            b = g.uniform(0.2, 2.0);
+            c = cube(-1, 1);
+            p = c + random_direction(g) * std::pow(10.0, g.uniform(1.0, 5.0));
+            break;
+        case category::far_grazing: {  // 3..3000 to the side, height 1e-6..1 of that: small and grazing at once
+            a = g.uniform(0.2, 2.0);
+            b = g.uniform(0.2, 2.0);
+            c = cube(-1, 1);
+            const double d = std::pow(10.0, g.uniform(0.5, 3.5)), phi = g.uniform(0.0, 6.283185307179586);
+            const double h = d * std::pow(10.0, g.uniform(-6.0, 0.0));
+            p = c + e1 * (d * std::cos(phi)) + e2 * (d * std::sin(phi)) + n * (g.next_u32() & 1u ? h : -h);
+            break;
+        }
+        case category::mixed: {  // scale 1e-3..1e3, sides within 10x of it, foot within 3 sides, height 1e-5..1e2 scales
+            const double sc = std::pow(10.0, g.uniform(-3.0, 3.0));
+            a = sc * std::pow(10.0, g.uniform(-1.0, 1.0));
+            b = sc * std::pow(10.0, g.uniform(-1.0, 1.0));
+            c = cube(-10, 10);
+            const double al = g.uniform(-3.0, 3.0) * a, be = g.uniform(-3.0, 3.0) * b;
+            const double h = sc * std::pow(10.0, g.uniform(-5.0, 2.0));
+            p = c + e1 * al + e2 * be + n * (g.next_u32() % 4u ? h : -h);  // a quarter behind
+            break;
+        }
     }
     configuration cfg;
     cfg.edge_x = e1 * a;
