@@ -6,6 +6,16 @@ target_link_libraries(rectsample-estimate PRIVATE rectsample_methods rectsample_
 install(TARGETS rectsample-stress rectsample-estimate OPTIONAL)
 if(RECTSAMPLE_BUILD_TESTS)
   add_test(NAME stress_area_smoke COMMAND rectsample-stress --method area --precision float --count 20000 --json)
+  # the five categories beyond the bank, by name and all at once, with the exact-frame option
+  add_test(NAME stress_extended_smoke COMMAND rectsample-stress --method sr --precision float --category extended
+                                              --axis-aligned --count 5000 --samples-per-config 100 --bias-configs 4)
+  set_tests_properties(stress_extended_smoke PROPERTIES PASS_REGULAR_EXPRESSION
+                       "axis-aligned lights.*\\| measure \\| elongated \\| near-edge \\| far \\| far-grazing \\| mixed \\|.*no hard failures")
+  add_test(NAME stress_one_extended_category COMMAND rectsample-stress --method as-progressive --precision double
+                                                     --category far-grazing --count 5000 --bias-configs 4 --json)
+  set_tests_properties(stress_one_extended_category PROPERTIES PASS_REGULAR_EXPRESSION "\"category\":\"far-grazing\"")
+  add_test(NAME stress_rejects_unknown_category COMMAND rectsample-stress --category nosuch)
+  set_tests_properties(stress_rejects_unknown_category PROPERTIES PASS_REGULAR_EXPRESSION "unknown category nosuch")
   add_test(NAME stress_rejects_unknown_method COMMAND rectsample-stress --method nosuch)
   add_test(NAME stress_rejects_bad_count COMMAND rectsample-stress --count -5)
   set_tests_properties(stress_rejects_unknown_method PROPERTIES PASS_REGULAR_EXPRESSION "unknown method nosuch")
@@ -16,6 +26,7 @@ if(RECTSAMPLE_BUILD_TESTS)
   add_test(NAME estimate_rejects_nan COMMAND rectsample-estimate --point nan,0,0)
   set_tests_properties(estimate_rejects_degenerate_light PROPERTIES PASS_REGULAR_EXPRESSION "invalid light: rectangle has")
   set_tests_properties(estimate_rejects_nan PROPERTIES PASS_REGULAR_EXPRESSION "bad argument --point")
-  set_tests_properties(stress_area_smoke stress_rejects_unknown_method stress_rejects_bad_count estimate_default
+  set_tests_properties(stress_area_smoke stress_extended_smoke stress_one_extended_category stress_rejects_unknown_category
+                       stress_rejects_unknown_method stress_rejects_bad_count estimate_default
                        estimate_rejects_degenerate_light estimate_rejects_nan PROPERTIES LABELS tools)
 endif()
