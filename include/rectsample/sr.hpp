@@ -236,8 +236,9 @@ template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, 
     using M = mask_t<T>;
     const T tau = lit<T>(0x1p-10);
     const T xs = vmin(xa * xa, xb * xb), ys = vmin(y0 * y0, y1 * y1);  // the smaller squares: x_k^2 + h^2 is D_k^2
-    if (any_of<T>(mask_or<M>(xs + h2 < tau * ys, ys + h2 < tau * xs)))
-        regroup_near_edges(xa, xb, y0, y1, h2, ra0, ra1, rb0, rb1, tau * ys, tau * xs, D1, D2);
+    const T my = tau * ys, mx = tau * xs;
+    if (any_of<T>(mask_or<M>(xs + h2 < my, ys + h2 < mx)))
+        regroup_near_edges(xa, xb, y0, y1, h2, ra0, ra1, rb0, rb1, my, mx, D1, D2);
     return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
 }
 }  // namespace detail
