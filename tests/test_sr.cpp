@@ -762,3 +762,40 @@ TEST_CASE("sr: float Omega beside the line of an edge, in every direction", "[sr
     std::cout << "[sr float Omega beside edges] " << n << " points, worst relative error " << static_cast<double>(worst) << "\n";
     REQUIRE(n > 350);
 }
+
+TEST_CASE("sr: the strip denominator keeps the strip's angle for a foot inside the strip (float)", "[sr]") {
+    // detail::edge_den for X < 0 (the foot beyond the edge, inside the strip): of its two forms,
+    // the better-conditioned one. Each form alone loses the angle somewhere (docs/methods/sr.md,
+    // "Near the line of an edge": 0.77 rad measured); the choice must stay at rounding.
+    std::mt19937_64 g(5);
+    std::uniform_real_distribution<double> u01(0, 1);
+    auto logu = [&](double lo, double hi) { return static_cast<float>(std::pow(10.0, lo + (hi - lo) * u01(g))); };
+    // the denominator in long double directly (|a||b| + a.b + X (ra + rb), here without cancellation
+    // to the precision asked: the reference is kept only where both of its own forms agree)
+    auto both = [](LD X, LD h, LD y0, LD y1, LD& direct, LD& other) {
+        const LD h2 = h * h, Ds = X * X + h2, ra = std::sqrt(Ds + y0 * y0), rb = std::sqrt(Ds + y1 * y1), ly = y1 - y0;
+        const LD nn = ra * rb, d = Ds + y0 * y1;
+        direct = (d >= 0 ? nn + d : ly * ly * Ds / (nn - d)) + X * (ra + rb);
+        other = (h2 + y0 * y0) * (h2 + y1 * y1) / ((ra - X) * (rb - X)) + h2 + y0 * y1;
+    };
+    LD worst = 0;
+    int n = 0;
+    for (int i = 0; i < 2000000; ++i) {
+        const float X = -logu(-8, 1), h = logu(-8, 1);
+        const float y0 = (u01(g) < 0.5 ? -1.0f : 1.0f) * logu(-8, 1), y1 = y0 + logu(-3, 0);
+        LD ref = 0, ref2 = 0;
+        both(X, h, y0, y1, ref, ref2);
+        if (!(std::abs(ref - ref2) <= 1e-12L * std::abs(ref))) continue;  // the reference itself unsure
+        const float h2 = h * h, Ds = X * X + h2, ra = std::sqrt(Ds + y0 * y0), rb = std::sqrt(Ds + y1 * y1);
+        const float hyy = h2 + y0 * y1, bb = (h2 + y0 * y0) * (h2 + y1 * y1);
+        const float got = detail::edge_den(X, Ds, ra, rb, y1 - y0, hyy, bb, y0 * y1);
+        const LD N = static_cast<LD>(h) * (static_cast<LD>(y1) - y0);
+        const LD err = std::abs(std::atan2(N, static_cast<LD>(got)) - std::atan2(N, ref));  // the strip's half angle
+        worst = std::max(worst, err);
+        ++n;
+    }
+    std::cout << "[sr edge_den, foot inside the strip] " << n << " float configurations, worst half-angle error "
+              << static_cast<double>(worst) << " rad\n";
+    REQUIRE(n > 1000000);
+    REQUIRE(worst <= 1e-6L);
+}

@@ -134,8 +134,8 @@ template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T
 /// it (S ~ -X (ra + rb) ~ 2 X^2), and the other form, (ra + X)(rb + X) + hyy = B0^2 B1^2 / ((ra - X)
 /// (rb - X)) + hyy, cancels where the foot is near the edge's line between its corners (hyy < 0;
 /// measured: 0.8% off in float 6e-7 beside the edge at height 1.2e-7): of the two, the one that
-/// keeps more of its terms (2e6 random float configurations: the strip's half angle within
-/// 2.1e-7 rad, against 0.77 rad for either form alone). One division for both.
+/// keeps more of its terms (tests/test_sr.cpp, 1.9e6 random float configurations: the strip's
+/// half angle within 2.3e-7 rad, against 1.99 rad with the second form alone). One division for both.
 template <class T> RECTSAMPLE_SR_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
                               const T& bb, const T& y0y1) {
     const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
