@@ -21,4 +21,9 @@ if(RECTSAMPLE_BUILD_TESTS)
   # a smoke run: every benchmark once, very short (timing is not asserted anywhere)
   add_test(NAME bench_smoke COMMAND rectsample-bench --benchmark_min_time=0.001 --categories=typical)
   set_tests_properties(bench_smoke PROPERTIES LABELS benchmarks)
+  # the cost floors (floor.hpp; run only when named): every row once
+  add_test(NAME bench_floor_smoke COMMAND rectsample-bench --methods=sr-floor,sr-floor-plain,as-floor --benchmark_min_time=0.001
+                                          --categories=typical)
+  set_tests_properties(bench_floor_smoke PROPERTIES LABELS benchmarks
+                       PASS_REGULAR_EXPRESSION "sr-floor/sample1/typical/float.*as-floor|as-floor.*sr-floor/sample1/typical/float")
 endif()

@@ -1,6 +1,9 @@
 // rectsample-bench: per-sample cost of every method x operation x category x precision, with
 // the area baseline in the same run, and a closing table of ratios to area.
 //   rectsample-bench [--methods a,b,...] [--categories c,...] [google benchmark flags]
+// --methods also takes sr-floor, sr-floor-plain and as-floor (only when named): the cost floors
+// of floor.hpp.
+#include "floor.hpp"
 #include "methods.hpp"
 
 #include <rectsample/testing/benchmark.hpp>
@@ -49,6 +52,37 @@ std::vector<std::string> split(const std::string& s) {
     for (std::string item; std::getline(ss, item, ',');)
         if (!item.empty()) out.push_back(item);
     return out;
+}
+
+// floor.hpp's textbook maps, for their sample1, sample16 and pdf rows (not methods of the tools).
+template <template <class> class Floor>
+struct floor_adapter {
+    static constexpr bool has_inverse = false;
+    template <class Compute, class Target = Compute>
+    Floor<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
+        return Floor<Compute>(light, p);
+    }
+};
+struct sr_floor_adapter : floor_adapter<bench::sr_floor_sampler> {
+    static constexpr const char* name = "sr-floor";
+};
+template <class T> using sr_floor_plain = bench::sr_floor_sampler<T, true>;
+struct sr_floor_plain_adapter : floor_adapter<sr_floor_plain> {
+    static constexpr const char* name = "sr-floor-plain";
+};
+struct as_floor_adapter : floor_adapter<bench::as_floor_sampler> {
+    static constexpr const char* name = "as-floor";
+};
+template <class Adapter>
+void register_floor(const std::vector<category>& cats) {
+    for (category c : cats) {
+        const bench_bank<float> bf = make_bench_bank<float>(c, 4096);
+        const bench_bank<double> bd = make_bench_bank<double>(c, 4096);
+        for (bench_op op : {bench_op::sample1, bench_op::sample16, bench_op::pdf}) {
+            register_benchmark(Adapter{}, bf, c, op, "float");
+            register_benchmark(Adapter{}, bd, c, op, "double");
+        }
+    }
 }
 
 #ifdef RECTSAMPLE_BENCH_SIMD
@@ -111,7 +145,10 @@ int main(int argc, char** argv) {
         cs.push_back(c);
     }
     for (const std::string& m : methods)
-        if (!rectsample::tools::with_method(m, [&](const auto& adapter) { register_all(adapter, cs); })) {
+        if (m == "sr-floor") register_floor<sr_floor_adapter>(cs);
+        else if (m == "sr-floor-plain") register_floor<sr_floor_plain_adapter>(cs);
+        else if (m == "as-floor") register_floor<as_floor_adapter>(cs);
+        else if (!rectsample::tools::with_method(m, [&](const auto& adapter) { register_all(adapter, cs); })) {
             std::fprintf(stderr, "rectsample-bench: unknown method %s\n", m.c_str());
             return 2;
         }

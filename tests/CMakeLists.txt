@@ -24,6 +24,7 @@ rectsample_test(test_as as test_as.cpp)
 rectsample_test(test_aa aa test_aa.cpp)
 rectsample_test(test_as_aa_properties properties test_as_aa_properties.cpp)
 rectsample_test(test_sr_properties properties test_sr_properties.cpp)
+rectsample_test(test_floor benchmarks test_floor.cpp)  # benchmarks/floor.hpp
 
 # SIMD: std::experimental::native_simd<float> at x86-64-v3 (8 lanes) when the compiler can target it
 include(CheckCXXCompilerFlag)
