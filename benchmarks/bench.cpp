@@ -63,7 +63,9 @@ struct floor_adapter {
         return Floor<Compute>(light, p);
     }
 };
-struct sr_floor_adapter : floor_adapter<bench::sr_floor_sampler> {
+// (aliases with exactly one parameter: clang 14 takes no defaulted extra one for a template template parameter)
+template <class T> using sr_floor = bench::sr_floor_sampler<T, false>;
+struct sr_floor_adapter : floor_adapter<sr_floor> {
     static constexpr const char* name = "sr-floor";
 };
 template <class T> using sr_floor_plain = bench::sr_floor_sampler<T, true>;
