@@ -23,6 +23,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -284,6 +285,42 @@ struct integrator_base {
         return false;  // entirely behind the receiver
     }
 
+    /// A point of mesh emitter E drawn uniformly by area with u in [0,1)^2 (a triangle by its share
+    /// of the area, then the square-root warp), seen from p: direction, radiance and the density
+    /// in solid angle d^2 / (|cos theta'| A); pdf 0 behind a one-sided triangle or where it is
+    /// not finite (the sample is then not used).
+    struct mesh_point {
+        v3 point, wi, radiance;
+        float pdf = 0.f;
+    };
+    mesh_point mesh_sample(const mesh_emitter& E, v2 u, const v3& p) const {
+        mesh_point m;
+        const std::size_t k = E.pick(u.x);
+        const triangle& t = s.triangles[E.tris[k]];
+        const float su = std::sqrt(u.x), b1 = su * (1.f - u.y), b2 = su * u.y;  // weights of corners 1, 2
+        const v3 a = s.positions[t.v[0]], b = s.positions[t.v[1]], c = s.positions[t.v[2]];
+        m.point = a * (1.f - b1 - b2) + b * b1 + c * b2;
+        const v3 d = m.point - p;
+        const double d2 = double(rectsample::dot(d, d));
+        if (!(d2 > 0) || !std::isfinite(d2)) return m;
+        m.wi = d * float(1 / std::sqrt(d2));
+        const double cl = -double(rectsample::dot(E.normals[k], m.wi));  // > 0: p sees the front face
+        if (!(cl > 0) && !(E.two_sided && cl < 0)) return m;
+        const double pdf = d2 / (std::abs(cl) * E.area);
+        if (!(pdf > 0) || !(pdf < double(std::numeric_limits<float>::max()))) return m;
+        m.pdf = float(pdf);
+        m.radiance = s.emission_at(t, b1, b2);
+        return m;
+    }
+    /// The density mesh_sample draws the hit e with, seen from p (for the MIS weight of a BSDF sample).
+    float mesh_pdf(const mesh_emitter& E, const hit_info& e, const v3& p) const {
+        const v3 d = e.p - p;
+        const double d2 = double(rectsample::dot(d, d));
+        const double cl = std::abs(double(rectsample::dot(e.ng, d))) / std::sqrt(d2);
+        const double pdf = d2 / (cl * E.area);
+        return pdf > 0 && pdf < double(std::numeric_limits<float>::max()) ? float(pdf) : 0.f;
+    }
+
     void flush(shadow_packet& pk, v3& acc, thread_stats& st) const {
         if (pk.n == 0) return;
         for (int k = pk.n; k < 16; ++k) pk.valid[k] = 0;
@@ -359,6 +396,29 @@ struct integrator : integrator_base {
         const v3 org = h.p + h.ng * eps;
         const float n_light = float(opt.light_samples);
         sc.samplers.clear();
+        // one light sample: BSDF x cosine x w0 (1 / (N pdf)), the MIS weight against the BSDF's
+        // density, and a shadow ray only for a non-zero contribution; emitted(fb) is the BSDF
+        // times the light's radiance (--brdf gltf: fb holds f and the BSDF's density, together)
+        const auto shade = [&](const v3& wi, const v3& point, float pdf, float w0, const auto& emitted_f) {
+            const float cs = rectsample::dot(h.ns, wi), cg = rectsample::dot(h.ng, wi);
+            if (!(cs > 0.f) || !(cg > 0.f)) return;
+            float w = w0 * cs;
+            const shading_brdf::value fb = lambert ? shading_brdf::value{f, 0.f} : bsdf.eval_pdf(wi);
+            if (opt.mis) {
+                const float pb = lambert ? cs / pi : fb.pdf, pl = n_light * pdf;
+                w *= pl / (pl + pb);
+            }
+            if (!(w > 0.f) || !std::isfinite(w)) return;
+            // the shadow ray runs from the offset origin to the sampled point and stops eps
+            // short of it (stopping short along wi instead misses at grazing incidence)
+            const v3 d = point - org;
+            const float len = rectsample::length(d);
+            const float tfar = len - eps;
+            if (!(tfar > 0.f)) return;
+            const v3 c = emitted_f(fb) * w;
+            if (is_black(c)) return;  // (a black texel: no shadow ray)
+            push(sc.packet, org, d / len, tfar, c, acc, st);
+        };
         std::uint64_t t0 = 0;
         for (size_t k = 0; k < s.lights.size(); ++k) {
             sc.sampler_of_light[k] = -1;
@@ -389,28 +449,23 @@ struct integrator : integrator_base {
                 const methods::sample_t& ls = sc.drawn.ls[q];
                 if (!ls.valid) continue;
                 ++st.light_samples;
-                const float cs = rectsample::dot(h.ns, ls.wi), cg = rectsample::dot(h.ng, ls.wi);
-                if (!(cs > 0.f) || !(cg > 0.f)) continue;
-                float w = sc.drawn.w[q] * cs;
-                // --brdf gltf: f and the BSDF's density towards the sample, together
-                const shading_brdf::value fb = lambert ? shading_brdf::value{f, 0.f} : bsdf.eval_pdf(ls.wi);
-                if (opt.mis) {
-                    const float pb = lambert ? cs / pi : fb.pdf, pl = n_light * ls.pdf;
-                    w *= pl / (pl + pb);
-                }
-                if (!(w > 0.f) || !std::isfinite(w)) continue;
-                // the shadow ray runs from the offset origin to the sampled point and stops eps
-                // short of it (stopping short along wi instead misses at grazing incidence)
-                const v3 d = ls.point - org;
-                const float len = rectsample::length(d);
-                const float tfar = len - eps;
-                if (!(tfar > 0.f)) continue;
-                const v3 c = textured ? mul(fb.f, s.light_radiance_at(L, ls.point)) * w
-                                      : (lambert ? fl : mul(fb.f, L.radiance)) * w;
-                if (is_black(c)) continue;  // (a black texel: no shadow ray)
-                push(sc.packet, org, d / len, tfar, c, acc, st);
+                shade(ls.wi, ls.point, ls.pdf, sc.drawn.w[q], [&](const shading_brdf::value& fb) {
+                    return textured ? mul(fb.f, s.light_radiance_at(L, ls.point)) : (lambert ? fl : mul(fb.f, L.radiance));
+                });
             }
             st.shading_ticks += ticks() - t1;
+        }
+        // emissive geometry that is not rectangles: the same N samples per emitter, by area
+        for (const mesh_emitter& E : s.mesh_emitters) {
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) {
+                    const v2 xi = rng.uniform2();
+                    const mesh_point m = mesh_sample(E, {(float(i) + xi.x) / float(nx), (float(j) + xi.y) / float(ny)}, h.p);
+                    ++st.light_samples;
+                    if (!(m.pdf > 0.f)) continue;  // behind a one-sided triangle, or degenerate
+                    shade(m.wi, m.point, m.pdf, 1.f / (n_light * m.pdf),
+                          [&](const shading_brdf::value& fb) { return mul(fb.f, m.radiance); });
+                }
         }
         flush(sc.packet, acc, st);
         if (opt.mis) {
@@ -433,6 +488,9 @@ struct integrator : integrator_base {
                             t0 = ticks();
                             const float pl = sc.samplers[static_cast<size_t>(sc.sampler_of_light[static_cast<size_t>(li)])].pdf(wi);
                             st.sampling_ticks += ticks() - t0;
+                            w = pb / (pb + n_light * pl);
+                        } else if (e.tri->emitter >= 0) {  // a mesh emitter's area density at the hit
+                            const float pl = mesh_pdf(s.mesh_emitters[static_cast<size_t>(e.tri->emitter)], e, h.p);
                             w = pb / (pb + n_light * pl);
                         }
                         acc = acc + mul(fb.f, le) * (w * cs / pb);

@@ -584,8 +584,8 @@ struct loader {
         for (int k = 0; k < 3; ++k)
             if (!same(B.v[k], A.v[0]) && !same(B.v[k], A.v[1]) && !same(B.v[k], A.v[2])) d = k;
         if (shared_edge < 0 || d < 0) {
-            s.warnings.push_back(label + ": emissive triangles do not form a quad: seen directly, not light-sampled");
-            ++s.emitters_not_rectangles;
+            s.warnings.push_back(label + ": emissive triangles do not form a quad: light-sampled by area as a mesh");
+            add_mesh_emitter(label, {first_tri, first_tri + 1}, mat);
             return;
         }
         const auto e = static_cast<size_t>(shared_edge);
@@ -600,14 +600,39 @@ struct loader {
             throw scene_error(label + ": emissive quad cannot be a rectangle light: " + r.message());
         if (!r.ok()) {
             s.warnings.push_back(label + ": emissive quad is not a rectangle (" + r.message() +
-                                 "): seen directly, not light-sampled");
-            ++s.emitters_not_rectangles;
+                                 "): light-sampled by area as a mesh");
+            add_mesh_emitter(label, {first_tri, first_tri + 1}, mat);
             return;
         }
         // the rectangle's normal must agree with triangle A's geometric normal
         const v3 na = rectsample::cross(s.positions[A.v[1]] - s.positions[A.v[0]], s.positions[A.v[2]] - s.positions[A.v[0]]);
         if (!add_rect_light(label, {c0, c1, c2, c3}, na, mat, {first_tri, first_tri + 1}))
             throw scene_error(label + ": internal error: rectangle orientation");
+    }
+
+    /// Emissive triangles that are not rectangles -> one mesh emitter, sampled by area (scene.hpp).
+    void add_mesh_emitter(const std::string& label, const std::vector<size_t>& tris, const material& mat) {
+        mesh_emitter E;
+        E.name = label;
+        E.two_sided = mat.double_sided;
+        double acc = 0;
+        for (size_t t : tris) {
+            const auto& tr = s.triangles[t];
+            const triangle_frame f = triangle_normal(s.positions[tr.v[0]], s.positions[tr.v[1]], s.positions[tr.v[2]]);
+            if (!(f.twice_area > 0)) continue;  // (emits nothing)
+            acc += 0.5 * f.twice_area;
+            E.tris.push_back(static_cast<std::uint32_t>(t));
+            E.cdf.push_back(acc);
+            E.normals.push_back(f.n);
+        }
+        ++s.emitters_not_rectangles;
+        if (!(acc > 0) || !std::isfinite(acc)) return;
+        for (double& c : E.cdf) c /= acc;
+        E.cdf.back() = 1;
+        E.area = acc;
+        const auto ei = static_cast<std::int32_t>(s.mesh_emitters.size());
+        for (std::uint32_t t : E.tris) s.triangles[t].emitter = ei;
+        s.mesh_emitters.push_back(std::move(E));
     }
 
     /// A light from corners c0..c3 in cycle order, facing the side of `normal`; false if they do
@@ -716,20 +741,24 @@ struct loader {
             if (!flat[k]) pieces[root(k)].push_back(k);
         // 4. each piece: planar, tiling its convex hull, and the hull a rectangle
         size_t not_rect = 0, index = 0;
+        std::vector<size_t> rest;  // the triangles of the pieces that are not rectangles
         for (const auto& piece : pieces) {
             ++index;
             std::vector<size_t> tris;
             for (size_t k : piece.second) tris.push_back(first_tri + k);
             const std::string name = pieces.size() == 1 ? label : label + " piece " + std::to_string(index);
-            if (!rect_piece(name, tris, mat)) ++not_rect;
+            if (!rect_piece(name, tris, mat)) {
+                ++not_rect;
+                rest.insert(rest.end(), tris.begin(), tris.end());
+            }
         }
         if (not_rect > 0) {
             s.warnings.push_back(label + ": emissive but not a rectangle (" + std::to_string(tri_count) + " triangles" +
                                  (pieces.size() > 1 ? ", " + std::to_string(not_rect) + " of " +
                                                           std::to_string(pieces.size()) + " planar pieces"
                                                     : std::string()) +
-                                 "): seen directly, not light-sampled");
-            ++s.emitters_not_rectangles;
+                                 "): light-sampled by area as a mesh");
+            add_mesh_emitter(label, rest, mat);
         }
     }
 
@@ -1058,6 +1087,16 @@ v2 scene::texcoord(const triangle& t, int set, float u, float v) const {
     const v2 ta = uvs[t.v[0]], tb = uvs[t.v[1]], tc = uvs[t.v[2]];
     const float w = 1.f - u - v;
     return {ta.x * w + tb.x * u + tc.x * v, ta.y * w + tb.y * u + tc.y * v};
+}
+
+std::size_t mesh_emitter::pick(float& u) const {
+    const double x = double(u);
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(cdf.begin(), cdf.end(), x) - cdf.begin());
+    const std::size_t t = std::min(k, cdf.size() - 1);
+    const double lo = t == 0 ? 0.0 : cdf[t - 1], w = cdf[t] - lo;
+    const float r = w > 0 ? static_cast<float>((x - lo) / w) : 0.f;
+    u = std::min(std::max(r, 0.f), 0x1.fffffep-1f);
+    return t;
 }
 
 v3 scene::emission_at(const triangle& t, float u, float v) const {

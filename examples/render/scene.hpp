@@ -99,7 +99,24 @@ struct material {
 struct triangle {
     std::uint32_t v[3];
     std::int32_t material;
-    std::int32_t light = -1;  ///< index of the rectangle light this triangle is part of, -1 if none
+    std::int32_t light = -1;    ///< index of the rectangle light this triangle is part of, -1 if none
+    std::int32_t emitter = -1;  ///< index of the mesh emitter (scene::mesh_emitters) it is part of, -1 if none
+};
+
+/// Emissive geometry that is not rectangles (any triangle mesh): light-sampled uniformly by area,
+/// a triangle by its share of the area and a uniform point in it, so that the density in solid
+/// angle is d^2 / (|cos theta'| A), A the mesh's area. Each triangle is one-sided along its
+/// geometric normal (glTF's counter-clockwise front face), two-sided when the material is doubleSided.
+struct mesh_emitter {
+    std::string name;
+    std::vector<std::uint32_t> tris;  ///< indices into scene::triangles (zero-area triangles left out)
+    std::vector<double> cdf;          ///< cumulative area fractions, cdf.back() == 1
+    std::vector<v3> normals;          ///< unit front normal of each triangle
+    double area = 0;                  ///< total area (in double: scene units are the author's choice)
+    bool two_sided = false;
+    /// The triangle (an index into tris) holding fraction u in [0, 1) of the area; u becomes its
+    /// position within that triangle's share, in [0, 1).
+    std::size_t pick(float& u) const;
 };
 
 /// A rectangle light: the library's definition plus its radiance.
@@ -141,10 +158,11 @@ struct scene {
     std::vector<material> materials;
     std::vector<texture> textures;
     std::vector<rect_light> lights;
+    std::vector<mesh_emitter> mesh_emitters;  ///< emissive geometry that is not rectangles
     std::vector<camera> cameras;
     v3 bounds_min{0.f, 0.f, 0.f}, bounds_max{0.f, 0.f, 0.f};
     std::vector<std::string> warnings;
-    int emitters_not_rectangles = 0;  ///< emissive primitives seen only directly (and via --mis)
+    int emitters_not_rectangles = 0;  ///< emissive primitives (or parts) that became mesh emitters
 
     /// The shading normal n (unit, on the side of the front geometric normal ng) perturbed by the
     /// material's normal map at barycentric (u, v); n itself without one.

@@ -113,6 +113,44 @@ def merged(quads):
     return pos, idx
 
 
+def sphere(centre, radius, n_lat, n_lon):
+    """A UV sphere, its triangles wound counter-clockwise seen from outside (front face outwards)."""
+    pos = [[centre[0], centre[1] + radius, centre[2]], [centre[0], centre[1] - radius, centre[2]]]
+    for i in range(1, n_lat):
+        th = math.pi * i / n_lat
+        for j in range(n_lon):
+            ph = 2 * math.pi * j / n_lon
+            pos.append([centre[0] + radius * math.sin(th) * math.cos(ph), centre[1] + radius * math.cos(th),
+                        centre[2] + radius * math.sin(th) * math.sin(ph)])
+
+    def ring(i, j):  # vertex of latitude ring i (1 .. n_lat - 1), longitude j
+        return 2 + (i - 1) * n_lon + j % n_lon
+    tris = []
+    for j in range(n_lon):
+        tris.append((0, ring(1, j), ring(1, j + 1)))
+        tris.append((1, ring(n_lat - 1, j + 1), ring(n_lat - 1, j)))
+        for i in range(1, n_lat - 1):
+            a, b, c, e = ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)
+            tris += [(a, e, c), (a, c, b)]
+    idx = []
+    for t in tris:  # orient each outwards: (b - a) x (c - a) along (centroid - centre)
+        a, b, c = (pos[k] for k in t)
+        u = [b[k] - a[k] for k in range(3)]
+        v = [c[k] - a[k] for k in range(3)]
+        n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+        out = sum(n[k] * ((a[k] + b[k] + c[k]) / 3 - centre[k]) for k in range(3))
+        idx += list(t) if out > 0 else [t[0], t[2], t[1]]
+    return pos, idx
+
+
+def polygon(centre, radius, sides, e1, e2):
+    """A regular polygon in the plane of unit vectors e1, e2 as a fan, front face along e1 x e2."""
+    pos = [list(centre)] + [[centre[k] + radius * (math.cos(2 * math.pi * i / sides) * e1[k] +
+                                                   math.sin(2 * math.pi * i / sides) * e2[k]) for k in range(3)]
+                            for i in range(sides)]
+    return pos, [i for s in range(sides) for i in (0, 1 + s, 1 + (s + 1) % sides)]
+
+
 def add_view(d, data):
     """Append bytes to buffer 0 (a data URI) as a new bufferView; returns its index."""
     blob = bytearray(base64.b64decode(d["buffers"][0]["uri"].split(",", 1)[1]))
@@ -223,6 +261,28 @@ def main():
     write("plane_emissive_l_shape.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
                                              ("L light", ell[0], ell[1], emitter(10.0)),
                                              ("light", light[0], light[1], emitter(10.0))], cam))
+    # ... the L alone and facing down (it faces up above: one-sided, it lights nothing below), in
+    # one primitive (not a rectangle: a mesh emitter, sampled by area) and as three quads (three
+    # rectangle lights), which must give the same light
+    def down(q):
+        return q[0], [i for t in range(0, len(q[1]), 3) for i in (q[1][t], q[1][t + 2], q[1][t + 1])]
+    ell_down = down(ell)
+    write("plane_emissive_l_down.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                            ("L light", ell_down[0], ell_down[1], emitter(10.0))], cam))
+    write("plane_emissive_l_cells_down.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))] +
+                                                  [("L cell %d" % k, down(q)[0], down(q)[1], emitter(10.0))
+                                                   for k, q in enumerate(cells)], cam))
+
+    # emissive geometry of no rectangle at all (mesh emitters, sampled by area): a one-sided
+    # sphere (front faces outwards) and a double-sided hexagon tilted 60 degrees, over the plane
+    # (against Mitsuba 3 in integrations/mitsuba3/tests/test_render_reference.py)
+    ball = sphere([0.3, 0.7, -0.4], 0.3, 8, 12)
+    c60, s60 = math.cos(math.radians(60)), math.sin(math.radians(60))
+    hexagon = polygon([-0.7, 0.9, 0.1], 0.35, 6, [1.0, 0.0, 0.0], [0.0, s60, c60])
+    write("plane_emissive_meshes.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                            ("ball light", ball[0], ball[1], emitter(3.0)),
+                                            ("hexagon light", hexagon[0], hexagon[1], emitter(6.0, double_sided=True))],
+                                           cam))
 
     # emissive textures (sRGB, x emissiveFactor x strength): a 1x1 texture against the same light
     # with the texel as its factor, and a 2x1 NEAREST texture against the light cut into two

@@ -86,6 +86,20 @@ add_test(NAME render.emitters.l_shape_warns
                  --width 8 --height 8 --spp 1)
 set_tests_properties(render.emitters.l_shape_warns PROPERTIES LABELS render
                      PASS_REGULAR_EXPRESSION "'L light' primitive 0: emissive but not a rectangle \\(6 triangles\\)")
+# ... and is light-sampled by area as a mesh (scene.hpp's mesh_emitter): the L facing down lights
+#     the plane as its three cells as three rectangle lights do (independent seeds, within the
+#     noise), with and without --mis, under both BRDFs; the L facing up (one-sided) lights nothing
+set(_mesh ${_rsr_small} --spp 64 --method sr)
+rsr_pair_test(emitters.l_mesh "${_rsr_data}/plane_emissive_l_down.gltf" "${_rsr_data}/plane_emissive_l_cells_down.gltf"
+              agree "${_mesh};--seed;11" "${_mesh};--seed;12")
+rsr_pair_test(emitters.l_mesh_mis "${_rsr_data}/plane_emissive_l_down.gltf" "${_rsr_data}/plane_emissive_l_cells_down.gltf"
+              agree "${_mesh};--mis;--seed;13" "${_mesh};--seed;14")
+rsr_pair_test(emitters.l_mesh_gltf_mis "${_rsr_data}/plane_emissive_l_down.gltf"
+              "${_rsr_data}/plane_emissive_l_cells_down.gltf" agree "${_mesh};--brdf;gltf;--mis;--seed;15"
+              "${_mesh};--brdf;gltf;--seed;16")
+rsr_pair_test(emitters.l_mesh_is_not_the_l_up "${_rsr_data}/plane_emissive_l_down.gltf"
+              "${_rsr_data}/plane_emissive_l_shape.gltf" agree "${_mesh};--seed;11" "${_mesh};--seed;12"
+              PASS_REGULAR_EXPRESSION "images differ \\(agree\\)")
 
 # --- emissive textures (x emissiveFactor x strength, sRGB): a 1x1 texture is the light with the
 #     texel as its factor (same seed: equal up to rounding), a 2x1 NEAREST texture the light cut

@@ -23,8 +23,11 @@ EMISSIVE = SHARED / "EmissiveStrengthTest" / "glTF-Binary" / "EmissiveStrengthTe
 # the light and the plane (coverage for camera and shadow rays: Mitsuba's volpath through a mask)
 DATA = ROOT / "examples" / "render" / "tests" / "data"
 ORTHO = DATA / "plane_emissive_ortho.gltf"
+# emissive meshes that are not rectangles (a one-sided sphere, a double-sided hexagon): the
+# renderer light-samples them by area (scene.hpp's mesh_emitter), Mitsuba as its area emitters
+MESHES = DATA / "plane_emissive_meshes.gltf"
 SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf",
-          ORTHO, DATA / "plane_alpha_blend05.gltf"]
+          ORTHO, DATA / "plane_alpha_blend05.gltf", MESHES]
 SCENES += [s for s in (BEVY, EMISSIVE) if s.exists()]
 SIZE = {EMISSIVE.name: ("96", "48"), ORTHO.name: ("64", "48")}
 
