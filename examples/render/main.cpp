@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
         if (rsr::is_reference_method(opt.method) && !quiet && !s.mesh_emitters.empty())
             std::fprintf(stderr, "rectsample-render: warning: exact-unoccluded integrates rectangle lights only: "
                          "%zu emissive mesh(es) that are not rectangles are left out\n", s.mesh_emitters.size());
-        if (s.lights.empty() && s.mesh_emitters.empty() && !quiet)
+        if (s.lights.empty() && s.mesh_emitters.empty() && s.punctual_lights.empty() && !quiet)
             std::fprintf(stderr, "rectsample-render: warning: %s has no light: only emitters seen directly%s\n",
                          scene_path.c_str(), opt.mis ? " and through BSDF samples" : "");
         opt.progress = !quiet && ::isatty(2);
@@ -239,6 +239,7 @@ int main(int argc, char** argv) {
            << "  \"rect_lights\": " << s.lights.size() << ",\n"
            << "  \"emitters_not_rectangles\": " << s.emitters_not_rectangles << ",\n"
            << "  \"mesh_emitters\": " << s.mesh_emitters.size() << ",\n"
+           << "  \"punctual_lights\": " << s.punctual_lights.size() << ",\n"
            << "  \"timings_s\": {\n"
            << "    \"setup\": " << (load_s + st.setup_s) << ",\n"
            << "    \"load\": " << load_s << ",\n"

@@ -188,6 +188,7 @@ struct integrator_base {
     RTCScene rtc;
     int nx, ny;       ///< light-sample strata
     float eps;        ///< ray offset, relative to the scene's size
+    float far;        ///< beyond every point of the scene from any point of it (directional lights' shadow rays)
     camera cam;
     float tan_y, tan_x;
 
@@ -197,6 +198,7 @@ struct integrator_base {
         // (the floor only keeps eps > 0 for a scene of one point: the offset scales with the scene)
         const float size = std::max({max_comp(ext), std::abs(max_comp(s.bounds_max)), std::abs(max_comp(s.bounds_min * -1.f)), 1e-30f});
         eps = 2e-5f * size;
+        far = 4.f * size + 1.f;
         strata(o.light_samples, nx, ny);
         const float aspect = render_aspect(cam, o);
         tan_y = std::tan(cam.yfov * 0.5f);
@@ -283,6 +285,37 @@ struct integrator_base {
         for (int i = 0; i < 4; ++i)
             if (rectsample::dot(r.corner(i) - h.p, h.ng) > 0.f) return true;
         return false;  // entirely behind the receiver
+    }
+
+    /// How punctual light P reaches p: unit direction, the point a shadow ray from org runs to (the
+    /// light, or far beyond the scene for a directional light) and the factor of its intensity
+    /// (1 / d^2 and the spot's cone; 1 for directional), 0 where it sends nothing.
+    struct punctual_arrival {
+        v3 wi, point;
+        float w0 = 0.f;
+    };
+    punctual_arrival arrive(const punctual_light& P, const v3& p, const v3& org) const {
+        punctual_arrival a;
+        if (P.type == punctual_light::kind::directional) {
+            a.wi = -P.direction;
+            a.point = org + a.wi * far;
+            a.w0 = 1.f;
+            return a;
+        }
+        const v3 d = P.position - p;
+        const double d2 = double(rectsample::dot(d, d));
+        if (!(d2 > 0) || !std::isfinite(d2)) return a;
+        a.wi = d * float(1 / std::sqrt(d2));
+        a.point = P.position;
+        double att = 1;
+        if (P.type == punctual_light::kind::spot) {
+            const double x = double(rectsample::dot(P.direction, -a.wi)) * P.angle_scale + P.angle_offset;
+            att = std::min(std::max(x, 0.0), 1.0);
+            att *= att;
+        }
+        const double w0 = att / d2;
+        a.w0 = w0 < double(std::numeric_limits<float>::max()) ? float(w0) : 0.f;
+        return a;
     }
 
     /// A point of mesh emitter E drawn uniformly by area with u in [0,1)^2 (a triangle by its share
@@ -397,14 +430,15 @@ struct integrator : integrator_base {
         const float n_light = float(opt.light_samples);
         sc.samplers.clear();
         // one light sample: BSDF x cosine x w0 (1 / (N pdf)), the MIS weight against the BSDF's
-        // density, and a shadow ray only for a non-zero contribution; emitted(fb) is the BSDF
-        // times the light's radiance (--brdf gltf: fb holds f and the BSDF's density, together)
+        // density (pdf 0: a punctual light, which no BSDF sample reaches), and a shadow ray only
+        // for a non-zero contribution; emitted(fb) is the BSDF times the light's radiance
+        // (--brdf gltf: fb holds f and the BSDF's density, together)
         const auto shade = [&](const v3& wi, const v3& point, float pdf, float w0, const auto& emitted_f) {
             const float cs = rectsample::dot(h.ns, wi), cg = rectsample::dot(h.ng, wi);
             if (!(cs > 0.f) || !(cg > 0.f)) return;
             float w = w0 * cs;
             const shading_brdf::value fb = lambert ? shading_brdf::value{f, 0.f} : bsdf.eval_pdf(wi);
-            if (opt.mis) {
+            if (opt.mis && pdf > 0.f) {
                 const float pb = lambert ? cs / pi : fb.pdf, pl = n_light * pdf;
                 w *= pl / (pl + pb);
             }
@@ -467,6 +501,12 @@ struct integrator : integrator_base {
                           [&](const shading_brdf::value& fb) { return mul(fb.f, m.radiance); });
                 }
         }
+        // KHR_lights_punctual: one shadow ray each (irradiance I / d^2, or E for directional)
+        for (const punctual_light& P : s.punctual_lights) {
+            const punctual_arrival a = arrive(P, h.p, org);
+            if (!(a.w0 > 0.f)) continue;
+            shade(a.wi, a.point, 0.f, a.w0, [&](const shading_brdf::value& fb) { return mul(fb.f, P.intensity); });
+        }
         flush(sc.packet, acc, st);
         if (opt.mis) {
             v3 wi;
@@ -515,6 +555,19 @@ struct reference_integrator : integrator_base {
             const double psa = rectsample::projected_solid_angle(r, p, n);
             acc = acc + mul(h.albedo, L.radiance) * static_cast<float>(psa / 3.14159265358979323846);
         }
+        return acc + punctual(h, shading_brdf(opt.brdf, h.albedo, h.metallic, h.roughness, h.ns, h.wo));
+    }
+
+    /// Punctual lights, unshadowed: f I cos / d^2 (E cos for directional), zero below either hemisphere.
+    v3 punctual(const hit_info& h, const shading_brdf& bsdf) const {
+        v3 acc{0.f, 0.f, 0.f};
+        for (const punctual_light& P : s.punctual_lights) {
+            const punctual_arrival a = arrive(P, h.p, h.p);
+            const float cs = rectsample::dot(h.ns, a.wi), cg = rectsample::dot(h.ng, a.wi);
+            if (!(a.w0 > 0.f) || !(cs > 0.f) || !(cg > 0.f)) continue;
+            const v3 f = opt.brdf == brdf_model::lambert ? h.albedo * (1.f / pi) : bsdf.eval(a.wi);
+            acc = acc + mul(f, P.intensity) * (a.w0 * cs);
+        }
         return acc;
     }
 
@@ -553,7 +606,7 @@ struct reference_integrator : integrator_base {
                             acc[2] += g * double(f.z);
                         }
         }
-        return {float(acc[0]), float(acc[1]), float(acc[2])};
+        return v3{float(acc[0]), float(acc[1]), float(acc[2])} + punctual(h, bsdf);
     }
 };
 

@@ -999,6 +999,47 @@ struct loader {
         add_light_triangles(rl, index);
     }
 
+    /// KHR_lights_punctual: a node's point, spot or directional light (tinygltf reads the root's
+    /// lights into model.lights; the node's reference stays in its extensions).
+    void punctual_node(const tinygltf::Node& node, int ni, const mat4& world) {
+        auto ext = node.extensions.find("KHR_lights_punctual");
+        if (ext == node.extensions.end()) return;
+        const int li = static_cast<int>(number(ext->second, "light", -1));
+        const std::string label = node_label(node, ni) + " KHR_lights_punctual light " + std::to_string(li);
+        if (li < 0 || static_cast<size_t>(li) >= m.lights.size()) throw scene_error(label + ": light index out of range");
+        const tinygltf::Light& L = m.lights[static_cast<size_t>(li)];
+        punctual_light P;
+        P.name = L.name.empty() ? label : label + " '" + L.name + "'";
+        if (L.type == "point") P.type = punctual_light::kind::point;
+        else if (L.type == "spot") P.type = punctual_light::kind::spot;
+        else if (L.type == "directional") P.type = punctual_light::kind::directional;
+        else {
+            s.warnings.push_back(label + ": type '" + L.type + "' not supported (point, spot, directional), ignored");
+            return;
+        }
+        v3 color{1.f, 1.f, 1.f};
+        if (L.color.size() == 3) color = {float(L.color[0]), float(L.color[1]), float(L.color[2])};
+        P.intensity = color * float(L.intensity);
+        if (!finite3(P.intensity) || !(std::min({P.intensity.x, P.intensity.y, P.intensity.z}) >= 0.f) ||
+            !(std::max(L.intensity, 0.0) < double(std::numeric_limits<float>::max())))
+            throw scene_error(label + ": color and intensity must be finite and not negative");
+        P.position = xform_point(world, {0.f, 0.f, 0.f});
+        const v3 minus_z = xform_vector(world, {0.f, 0.f, -1.f});
+        const float len = rectsample::length(minus_z);
+        if (!finite3(P.position) || !(len > 0.f) || !std::isfinite(len)) throw scene_error(label + ": invalid light transform");
+        P.direction = minus_z / len;
+        if (P.type == punctual_light::kind::spot) {
+            const double inner = L.spot.innerConeAngle, outer = L.spot.outerConeAngle;
+            if (!(inner >= 0) || !(inner < outer) || !(outer <= 1.5707963267948966))
+                throw scene_error(label + ": spot cone angles need 0 <= innerConeAngle < outerConeAngle <= pi/2");
+            // the extension's recommended falloff (its README, "Inner and Outer Cone Angles")
+            const double scale = 1.0 / std::max(0.001, std::cos(inner) - std::cos(outer));
+            P.angle_scale = float(scale);
+            P.angle_offset = float(-std::cos(outer) * scale);
+        }
+        s.punctual_lights.push_back(P);
+    }
+
     void camera_node(const tinygltf::Node& node, int ni, const mat4& world) {
         if (node.camera < 0) return;
         if (static_cast<size_t>(node.camera) >= m.cameras.size())
@@ -1048,6 +1089,7 @@ struct loader {
         }
         camera_node(node, ni, world);
         area_light(node, ni, world);
+        punctual_node(node, ni, world);
         for (int c : node.children) traverse(c, world, on_path, depth + 1);
         on_path[static_cast<size_t>(ni)] = 0;
     }
@@ -1238,14 +1280,10 @@ scene load_gltf(const std::string& path, const load_options& opt) {
     }
     for (const std::string& e : model.extensionsRequired)
         if (e != "KHR_materials_emissive_strength" && e != "EXT_lights_area" && e != "KHR_texture_transform" &&
-            e != "KHR_mesh_quantization")
+            e != "KHR_mesh_quantization" && e != "KHR_lights_punctual")
             throw scene_error(path + ": requires unsupported extension " + e);
     for (const auto& b : model.buffers)
         if (b.data.empty() && !b.uri.empty()) throw scene_error(path + ": buffer '" + b.uri + "' could not be loaded");
-    if (!model.lights.empty())  // KHR_lights_punctual (tinygltf reads them into model.lights)
-        s.warnings.push_back(path + ": " + std::to_string(model.lights.size()) +
-                             " KHR_lights_punctual light(s) ignored (point, spot and directional lights have no area: "
-                             "only rectangle lights are rendered)");
 
     loader ld{model, opt, s, {}, {}};
     ld.load_materials();

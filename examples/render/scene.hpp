@@ -133,6 +133,21 @@ struct rect_light {
     std::vector<std::uint32_t> cell_start, cell_tris;
 };
 
+/// A KHR_lights_punctual light: point or spot (intensity in candela: at distance d the
+/// irradiance normal to the light is I / d^2) or directional (intensity in lux: irradiance E).
+/// No area: one shadow ray per shading point, and no BSDF sample can reach it (no MIS). `range`
+/// is not applied (the inverse square law holds; the extension's window is a real-time cut-off).
+struct punctual_light {
+    enum class kind { point, spot, directional };
+    kind type = kind::point;
+    std::string name;
+    v3 position{0.f, 0.f, 0.f};    ///< world position (point, spot)
+    v3 direction{0.f, 0.f, -1.f};  ///< unit world direction the light points along (spot, directional: node -Z)
+    v3 intensity{1.f, 1.f, 1.f};   ///< color x intensity
+    /// spot: the extension's smooth cone, attenuation = clamp(cos * angle_scale + angle_offset, 0, 1)^2
+    float angle_scale = 0.f, angle_offset = 1.f;
+};
+
 /// glTF perspective camera in world space (looks along -Z of its node, +Y up).
 struct camera {
     std::string name;
@@ -159,6 +174,7 @@ struct scene {
     std::vector<texture> textures;
     std::vector<rect_light> lights;
     std::vector<mesh_emitter> mesh_emitters;  ///< emissive geometry that is not rectangles
+    std::vector<punctual_light> punctual_lights;  ///< KHR_lights_punctual
     std::vector<camera> cameras;
     v3 bounds_min{0.f, 0.f, 0.f}, bounds_max{0.f, 0.f, 0.f};
     std::vector<std::string> warnings;

@@ -457,6 +457,30 @@ def main():
     write("plane_punctual.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
                                      ("light", light[0], light[1], emitter(10.0))], cam, punctual))
 
+    # KHR_lights_punctual of every type, alone over the plane (no occluder: against exact-unoccluded),
+    # and a point and a directional light with the rectangle light and a box casting shadows
+    # (against Mitsuba 3 in integrations/mitsuba3/tests/test_render_reference.py)
+    def punctual_lights(specs):
+        def add(d):
+            d["extensionsUsed"] = ["KHR_lights_punctual"]
+            d["extensions"] = {"KHR_lights_punctual": {"lights": [light for light, _ in specs]}}
+            for k, (_, node) in enumerate(specs):
+                d["nodes"].append(dict(node, name="punctual %d" % k, extensions={"KHR_lights_punctual": {"light": k}}))
+                d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
+        return add
+    tilt = look_down(55.0)  # the node's -Z, 55 degrees below the horizon
+    point = ({"type": "point", "color": [1.0, 0.8, 0.6], "intensity": 4.0}, {"translation": [-0.6, 1.2, -0.3]})
+    spot = ({"type": "spot", "color": [0.6, 0.8, 1.0], "intensity": 12.0,
+             "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}}, {"translation": [0.8, 1.6, 0.9], "rotation": tilt})
+    sun = ({"type": "directional", "color": [1.0, 1.0, 0.9], "intensity": 0.8}, {"rotation": tilt})
+    write("plane_punctual_lights.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9]))], cam,
+                                            punctual_lights([point, spot, sun])))
+    blocker = merged([face_quad(*f) for f in box_faces([-0.5, 0.0, -0.6], [-0.1, 0.5, -0.2])])
+    write("plane_punctual_shadow.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.7, 0.9])),
+                                             ("box", blocker[0], blocker[1], diffuse([0.8, 0.8, 0.8])),
+                                             ("light", light[0], light[1], emitter(10.0))], cam,
+                                            punctual_lights([point, sun])))
+
     # bad inputs -----------------------------------------------------------------------
     write("zero_area_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),
                                          ("flat light", [[0, 1, 0], [1, 1, 0], [2, 1, 0], [3, 1, 0]],
@@ -465,6 +489,10 @@ def main():
     np[2][1] += 0.2  # lift one corner: not planar
     write("nonplanar_emitter.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5])),
                                          ("bent light", np, light[1], emitter(5.0))], cam))
+    bad_spot = ({"type": "spot", "intensity": 5.0, "spot": {"innerConeAngle": 0.6, "outerConeAngle": 0.4}},
+                {"translation": [0.0, 1.0, 0.0], "rotation": tilt})
+    write("bad_spot.gltf", doc([("plane", plane[0], plane[1], diffuse([0.5, 0.5, 0.5]))], cam,
+                               punctual_lights([bad_spot])))
     nan = [list(v) for v in plane[0]]
     nan[1][0] = float("nan")
     write("nan_vertices.gltf", doc([("plane with NaN", nan, plane[1], diffuse([0.5, 0.5, 0.5])),

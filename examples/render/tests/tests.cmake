@@ -156,11 +156,15 @@ rsr_pair_test(normal_map.tangent "${_rsr_data}/plane_normalmap_tangent.gltf" "${
 rsr_pair_test(normal_map.handedness_matters "${_rsr_data}/plane_normalmap.gltf" "${_rsr_data}/plane_normalmap_tangent.gltf"
               close "${_exact}" "${_exact}" REL 1e-4 PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
 
-add_test(NAME render.punctual_lights_warn
-         COMMAND rectsample-render "${_rsr_data}/plane_punctual.gltf" -o "${_rsr_dir}/punctual.exr" --no-png
-                 --width 8 --height 8 --spp 1)
-set_tests_properties(render.punctual_lights_warn PROPERTIES LABELS render
-                     PASS_REGULAR_EXPRESSION "1 KHR_lights_punctual light\\(s\\) ignored")
+# --- KHR_lights_punctual: point, spot and directional lights over an unoccluded plane are
+#     noise-free, so the render equals exact-unoccluded's sum of f I cos / d^2 (E cos) at the same
+#     seed (1e-5), under both BRDFs; plane_punctual.gltf's point light beside the rectangle light is
+#     rendered (the image is not the rectangle light's alone). Shadows: against Mitsuba 3 (reference suite).
+rsr_compare_test(punctual.exact "${_rsr_data}/plane_punctual_lights.gltf" close "${_px};--method;sr" "${_px};${_ref}")
+rsr_compare_test(punctual.exact_gltf "${_rsr_data}/plane_punctual_lights.gltf" close "${_px};--method;sr;--brdf;gltf"
+                 "${_px};${_ref};--brdf;gltf")
+rsr_pair_test(punctual.is_rendered "${_rsr_data}/plane_punctual.gltf" "${_rsr_data}/plane_emissive.gltf" agree
+              "${_mesh};--seed;21" "${_mesh};--seed;22" PASS_REGULAR_EXPRESSION "images differ \\(agree\\)")
 
 # --- unbiased methods agree (independent seeds; per-pixel standard errors from the renders)
 set(_bank "${_rsr_scenes}/cornell-ball-size16.gltf")
@@ -193,6 +197,7 @@ rsr_fail_test(nan_vertices "NaN or infinite position" "${_rsr_data}/nan_vertices
 rsr_fail_test(sparse_index_out_of_range "accessor #0.*sparse index 7 out of range" "${_rsr_data}/bad_sparse.gltf")
 rsr_fail_test(zero_area_emitter "'flat light'.*zero area" "${_rsr_data}/zero_area_emitter.gltf")
 rsr_fail_test(nonplanar_emitter "'bent light'.*not coplanar" "${_rsr_data}/nonplanar_emitter.gltf")
+rsr_fail_test(bad_spot_cone "punctual 0.*spot cone angles need 0 <= innerConeAngle < outerConeAngle" "${_rsr_data}/bad_spot.gltf")
 rsr_fail_test(unwritable_output "cannot write there" NO_OUTPUT "${_rsr_data}/plane_emissive.gltf" -o
               "${_rsr_dir}/no-such-dir/out.exr")
 rsr_fail_test(unknown_method "--method bogus: unknown method" "${_rsr_data}/plane_emissive.gltf" --method bogus)

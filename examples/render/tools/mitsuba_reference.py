@@ -18,7 +18,8 @@ renderer used, read from its JSON sidecar (`camera_used`). Base colour textures 
 translated when their factor is 1 and they have no transform; varying vertex colours,
 emissive textures, alpha from textures or vertex colours (a constant alphaMode MASK / BLEND
 factor is: Mitsuba's mask BSDF), normal maps with a scale or TANGENT (plain ones are: Mitsuba's
-normalmap), KHR_texture_transform and EXT_lights_area are not translated (the script refuses
+normalmap), KHR_texture_transform, EXT_lights_area and KHR_lights_punctual spot lights are not translated
+(point and directional lights are: Mitsuba's point and directional emitters) (the script refuses
 scenes that use them rather than render something else). Run it with the Python that has
 Mitsuba 3 (integrations/mitsuba3/setup.sh installs one into build/mitsuba-venv).
 """
@@ -153,7 +154,7 @@ def texture(doc, buffers, tmp, info, prim, factor, count, suffix=""):
 
 
 def scene_dict(doc, buffers, tmp, cam, width, height, spp):
-    used = set(doc.get("extensionsUsed", [])) - {"KHR_materials_emissive_strength"}
+    used = set(doc.get("extensionsUsed", [])) - {"KHR_materials_emissive_strength", "KHR_lights_punctual"}
     if used:
         raise SystemExit("mitsuba_reference: extensions not translated: %s" % ", ".join(sorted(used)))
     mats = doc.get("materials", [])
@@ -241,6 +242,24 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
                     d["shape%d_back" % count] = dict(shape, filename=ply2)
             d["shape%d" % count] = shape
             count += 1
+    # KHR_lights_punctual: point (candela) and directional (lux) lights as Mitsuba's point and
+    # directional emitters; a spot is refused (Mitsuba's spot falloff is not the extension's cone)
+    lights = doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
+    for k, (node, world) in enumerate(walk(doc)):
+        ref = node.get("extensions", {}).get("KHR_lights_punctual")
+        if ref is None:
+            continue
+        L = lights[ref["light"]]
+        value = [c * L.get("intensity", 1.0) for c in L.get("color", [1.0, 1.0, 1.0])]
+        if L["type"] == "point":
+            d["punctual%d" % k] = {"type": "point", "position": world[:3, 3].tolist(),
+                                   "intensity": {"type": "rgb", "value": value}}
+        elif L["type"] == "directional":
+            direction = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
+            d["punctual%d" % k] = {"type": "directional", "direction": (direction / np.linalg.norm(direction)).tolist(),
+                                   "irradiance": {"type": "rgb", "value": value}}
+        else:
+            raise SystemExit("mitsuba_reference: a KHR_lights_punctual %s light is not translated" % L["type"])
     # camera: Mitsuba looks along +Z with +X to the image's left
     to_world = np.eye(4)
     to_world[:3, 0] = -np.asarray(cam["right"])

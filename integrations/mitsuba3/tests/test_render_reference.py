@@ -26,8 +26,10 @@ ORTHO = DATA / "plane_emissive_ortho.gltf"
 # emissive meshes that are not rectangles (a one-sided sphere, a double-sided hexagon): the
 # renderer light-samples them by area (scene.hpp's mesh_emitter), Mitsuba as its area emitters
 MESHES = DATA / "plane_emissive_meshes.gltf"
+# KHR_lights_punctual point and directional lights beside the rectangle light, a box casting shadows
+PUNCTUAL = DATA / "plane_punctual_shadow.gltf"
 SCENES = [ROOT / "examples" / "scenes" / "cornell-ball-close.gltf", ROOT / "examples" / "scenes" / "cornell-ball-size16.gltf",
-          ORTHO, DATA / "plane_alpha_blend05.gltf", MESHES]
+          ORTHO, DATA / "plane_alpha_blend05.gltf", MESHES, PUNCTUAL]
 SCENES += [s for s in (BEVY, EMISSIVE) if s.exists()]
 SIZE = {EMISSIVE.name: ("96", "48"), ORTHO.name: ("64", "48")}
 
