@@ -354,6 +354,16 @@ struct integrator_base {
         return pdf > 0 && pdf < double(std::numeric_limits<float>::max()) ? float(pdf) : 0.f;
     }
 
+    /// Can mesh emitter E contribute at h? (some corner of its bounds above the tangent plane)
+    bool may_contribute(const mesh_emitter& E, const hit_info& h) const {
+        for (int i = 0; i < 8; ++i) {
+            const v3 c{(i & 1) ? E.bounds_max.x : E.bounds_min.x, (i & 2) ? E.bounds_max.y : E.bounds_min.y,
+                       (i & 4) ? E.bounds_max.z : E.bounds_min.z};
+            if (rectsample::dot(c - h.p, h.ng) > 0.f) return true;
+        }
+        return false;
+    }
+
     void flush(shadow_packet& pk, v3& acc, thread_stats& st) const {
         if (pk.n == 0) return;
         for (int k = pk.n; k < 16; ++k) pk.valid[k] = 0;
@@ -491,6 +501,10 @@ struct integrator : integrator_base {
         }
         // emissive geometry that is not rectangles: the same N samples per emitter, by area
         for (const mesh_emitter& E : s.mesh_emitters) {
+            if (!may_contribute(E, h)) {
+                ++st.lights_culled;
+                continue;
+            }
             for (int j = 0; j < ny; ++j)
                 for (int i = 0; i < nx; ++i) {
                     const v2 xi = rng.uniform2();

@@ -615,12 +615,19 @@ struct loader {
         mesh_emitter E;
         E.name = label;
         E.two_sided = mat.double_sided;
+        const float inf = std::numeric_limits<float>::infinity();
+        E.bounds_min = {inf, inf, inf};
+        E.bounds_max = {-inf, -inf, -inf};
         double acc = 0;
         for (size_t t : tris) {
             const auto& tr = s.triangles[t];
             const triangle_frame f = triangle_normal(s.positions[tr.v[0]], s.positions[tr.v[1]], s.positions[tr.v[2]]);
             if (!(f.twice_area > 0)) continue;  // (emits nothing)
             acc += 0.5 * f.twice_area;
+            for (std::uint32_t v : tr.v) {
+                E.bounds_min = vmin3(E.bounds_min, s.positions[v]);
+                E.bounds_max = vmax3(E.bounds_max, s.positions[v]);
+            }
             E.tris.push_back(static_cast<std::uint32_t>(t));
             E.cdf.push_back(acc);
             E.normals.push_back(f.n);

@@ -114,6 +114,7 @@ struct mesh_emitter {
     std::vector<v3> normals;          ///< unit front normal of each triangle
     double area = 0;                  ///< total area (in double: scene units are the author's choice)
     bool two_sided = false;
+    v3 bounds_min{0.f, 0.f, 0.f}, bounds_max{0.f, 0.f, 0.f};  ///< of its triangles' corners
     /// The triangle (an index into tris) holding fraction u in [0, 1) of the area; u becomes its
     /// position within that triangle's share, in [0, 1).
     std::size_t pick(float& u) const;
