@@ -1031,10 +1031,17 @@ struct loader {
             !(std::max(L.intensity, 0.0) < double(std::numeric_limits<float>::max())))
             throw scene_error(label + ": color and intensity must be finite and not negative");
         P.position = xform_point(world, {0.f, 0.f, 0.f});
+        if (!finite3(P.position)) throw scene_error(label + ": invalid light transform");
         const v3 minus_z = xform_vector(world, {0.f, 0.f, -1.f});
         const float len = rectsample::length(minus_z);
-        if (!finite3(P.position) || !(len > 0.f) || !std::isfinite(len)) throw scene_error(label + ": invalid light transform");
-        P.direction = minus_z / len;
+        if (!(len > 0.f) || !std::isfinite(len)) {  // (a node scaled to zero: no direction)
+            if (P.type != punctual_light::kind::point) {
+                s.warnings.push_back(label + ": the node's transform gives the light no direction, ignored");
+                return;
+            }
+        } else {
+            P.direction = minus_z / len;
+        }
         if (P.type == punctual_light::kind::spot) {
             const double inner = L.spot.innerConeAngle, outer = L.spot.outerConeAngle;
             if (!(inner >= 0) || !(inner < outer) || !(outer <= 1.5707963267948966))
