@@ -204,6 +204,11 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
             emission = [c * strength for c in m.get("emissiveFactor", [0, 0, 0])]
             if max(emission) > 0 and "emissiveTexture" in m:
                 raise SystemExit("mitsuba_reference: emissive textures are not translated")
+            if max(emission) > 0:
+                # the renderer's emitters face along their triangles' geometric normals; Mitsuba's area
+                # emitter on a mesh with vertex normals weights its emission by the interpolated
+                # normal instead (measured: 0.7% and 1.7% more light from low-poly smooth spheres)
+                nrm = None
             bsdf = {"type": "diffuse", "reflectance": reflectance}
             if "normalTexture" in m:  # tangent space of dp/du (as ours without TANGENT), linear texels
                 nt = m["normalTexture"]
@@ -235,10 +240,14 @@ def scene_dict(doc, buffers, tmp, cam, width, height, spp):
             if max(emission) > 0:
                 shape["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": emission}}
                 if m.get("doubleSided"):  # Mitsuba's area emitter is one-sided: a flipped copy behind
+                    # each triangle moved along its own back normal (so that on a closed mesh the copy
+                    # stays inside: one offset for the whole mesh put half of a sphere's copy in front)
                     e = np.cross(pos[tris[:, 1]] - pos[tris[:, 0]], pos[tris[:, 2]] - pos[tris[:, 0]])
-                    back = -e.sum(axis=0) / max(np.linalg.norm(e.sum(axis=0)), 1e-30)
+                    back = -e / np.maximum(np.linalg.norm(e, axis=1, keepdims=True), 1e-30)
+                    corners = pos[tris] + back[:, None, :] * (1e-5 * sizes[-1])  # (triangles, 3, 3)
                     ply2 = os.path.join(tmp, "m%d_back.ply" % count)
-                    write_ply(ply2, pos + back * 1e-5 * sizes[-1], None if nrm is None else -nrm, tris[:, [0, 2, 1]])
+                    write_ply(ply2, corners.reshape(-1, 3), None if nrm is None else -nrm[tris].reshape(-1, 3),
+                              np.arange(3 * len(tris)).reshape(-1, 3)[:, [0, 2, 1]])
                     d["shape%d_back" % count] = dict(shape, filename=ply2)
             d["shape%d" % count] = shape
             count += 1

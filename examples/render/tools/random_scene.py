@@ -2,7 +2,7 @@
 """A random direct-lighting scene in glTF, from a seed: for checking rectsample-render against an
 independent renderer on scenes nobody picked (integrations/mitsuba3/tests/test_render_reference.py).
 
-  random_scene.py SEED OUT.gltf
+  random_scene.py SEED OUT.gltf [--all-lights]
 
 What it draws (docs/renderer.md, "Random scenes"): a 10 x 10 grey floor (double-sided), one to
 four boxes or quads of random colour, size, orientation and position above it (half of them
@@ -11,6 +11,12 @@ double-sided), one to three emissive quads (one-sided unless double-sided is dra
 some face away from everything), with KHR_materials_emissive_strength, and a perspective camera
 looking at the middle of the scene from a random side. Lambertian base colours only (metallic
 0): what both renderers share. Embedded buffer, so the file stands alone.
+
+With --all-lights, the same scene (the same draws) plus, from a second stream of the seed, one or
+two emissive meshes that are not rectangles (UV spheres or regular polygons of 3 to 8 sides, of
+radius 0.05 to 1, one-sided or double-sided) and zero to two KHR_lights_punctual point or
+directional lights (what mitsuba_reference.py translates): the renderer's mesh emitters and
+punctual lights on scenes nobody picked.
 """
 import base64
 import json
@@ -116,7 +122,64 @@ def box(size):
     return positions, normals, indices
 
 
-def scene(seed):
+def sphere(radius, n_lat, n_lon):
+    """A UV sphere centred at the origin, counter-clockwise seen from outside."""
+    positions = [[0, radius, 0], [0, -radius, 0]]
+    for i in range(1, n_lat):
+        th = math.pi * i / n_lat
+        for j in range(n_lon):
+            ph = 2 * math.pi * j / n_lon
+            positions.append([radius * math.sin(th) * math.cos(ph), radius * math.cos(th),
+                              radius * math.sin(th) * math.sin(ph)])
+    ring = lambda i, j: 2 + (i - 1) * n_lon + j % n_lon
+    tris = []
+    for j in range(n_lon):
+        tris += [(0, ring(1, j), ring(1, j + 1)), (1, ring(n_lat - 1, j + 1), ring(n_lat - 1, j))]
+        for i in range(1, n_lat - 1):
+            tris += [(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)), (ring(i, j), ring(i + 1, j + 1), ring(i, j + 1))]
+    indices = []
+    for t in tris:  # each outwards: (b - a) x (c - a) along the centroid
+        a, bb, c = (np.asarray(positions[k], float) for k in t)
+        indices += list(t) if np.dot(np.cross(bb - a, c - a), a + bb + c) > 0 else [t[0], t[2], t[1]]
+    normals = [list(np.asarray(q) / radius) for q in positions]
+    return positions, normals, indices
+
+
+def polygon(radius, sides):
+    """A regular polygon in the xy plane as a fan, front face +z."""
+    positions = [[0, 0, 0]] + [[radius * math.cos(2 * math.pi * i / sides), radius * math.sin(2 * math.pi * i / sides), 0]
+                               for i in range(sides)]
+    return positions, [[0, 0, 1]] * len(positions), [i for k in range(sides) for i in (0, 1 + k, 1 + (k + 1) % sides)]
+
+
+def other_lights(seed, b):
+    """--all-lights: emissive meshes that are not rectangles and punctual lights, from their own stream."""
+    rng = random.Random(seed * 7919 + 1)
+    for _ in range(rng.randint(1, 2)):
+        radius = rng.choice([0.05, 0.2, 0.5, 1.0])
+        m = b.material({"emissiveFactor": [rng.uniform(0.3, 1) for _ in range(3)],
+                        "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
+                        "doubleSided": rng.random() < 0.4,
+                        "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": rng.uniform(1, 10) / radius}}})
+        shape = sphere(radius, rng.randint(4, 10), rng.randint(6, 16)) if rng.random() < 0.5 else \
+            polygon(radius, rng.randint(3, 8))
+        b.node({"mesh": b.mesh(*shape, m), "rotation": random_rotation(rng),
+                "translation": [rng.uniform(-2.5, 2.5), rng.uniform(radius + 0.1, 3.5), rng.uniform(-2.5, 2.5)]})
+    lights = []
+    for _ in range(rng.randint(0, 2)):
+        colour = [rng.uniform(0.3, 1) for _ in range(3)]
+        if rng.random() < 0.6:
+            lights.append({"type": "point", "color": colour, "intensity": rng.uniform(0.5, 10)})
+            node = {"translation": [rng.uniform(-2.5, 2.5), rng.uniform(0.3, 3.5), rng.uniform(-2.5, 2.5)]}
+        else:
+            lights.append({"type": "directional", "color": colour, "intensity": rng.uniform(0.2, 2)})
+            aim = [rng.uniform(-1, 1), -rng.uniform(0.3, 1), rng.uniform(-1, 1)]  # downwards
+            node = {"rotation": facing([0, 0, 0], aim)}
+        b.node(dict(node, extensions={"KHR_lights_punctual": {"light": len(lights) - 1}}))
+    return lights
+
+
+def scene(seed, all_lights=False):
     rng = random.Random(seed)
     b = Builder()
     floor = b.material({"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1], "metallicFactor": 0},
@@ -144,25 +207,36 @@ def scene(seed):
                 "rotation": rotation, "translation": position})
     eye = [rng.uniform(-5, 5), rng.uniform(1, 5), rng.uniform(4, 7) * rng.choice([-1, 1])]
     b.node({"camera": 0, "translation": eye, "rotation": facing(eye, [0, 0.5, 0])})
-    return {"asset": {"version": "2.0", "generator": "rectsample random_scene.py, seed %d" % seed},
-            "extensionsUsed": ["KHR_materials_emissive_strength"], "scene": 0,
+    used = ["KHR_materials_emissive_strength"]
+    extensions = {}
+    if all_lights:
+        lights = other_lights(seed, b)
+        if lights:
+            used.append("KHR_lights_punctual")
+            extensions = {"KHR_lights_punctual": {"lights": lights}}
+    d = {"asset": {"version": "2.0", "generator": "rectsample random_scene.py, seed %d" % seed},
+            "extensionsUsed": used, "scene": 0,
             "scenes": [{"nodes": list(range(len(b.nodes)))}], "nodes": b.nodes,
             "cameras": [{"type": "perspective", "perspective": {"yfov": rng.uniform(0.5, 1.0), "znear": 0.01}}],
             "materials": b.materials, "meshes": b.meshes, "accessors": b.accessors, "bufferViews": b.views,
             "buffers": [{"byteLength": len(b.blob),
                          "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(b.blob)).decode()}]}
+    if extensions:
+        d["extensions"] = extensions
+    return d
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit("usage: random_scene.py SEED OUT.gltf")
+    all_lights = "--all-lights" in sys.argv[3:]
+    if len(sys.argv) != 3 + all_lights or any(a != "--all-lights" for a in sys.argv[3:]):
+        sys.exit("usage: random_scene.py SEED OUT.gltf [--all-lights]")
     try:
         seed = int(sys.argv[1])
     except ValueError:
         sys.exit("random_scene.py: the seed must be an integer, not %r" % sys.argv[1])
     try:
         with open(sys.argv[2], "w") as f:
-            json.dump(scene(seed), f)
+            json.dump(scene(seed, all_lights), f)
     except OSError as e:
         sys.exit("random_scene.py: cannot write %s: %s" % (sys.argv[2], e.strerror))
 

@@ -61,11 +61,13 @@ RANDOM_SCENE = ROOT / "examples" / "render" / "tools" / "random_scene.py"
 @pytest.mark.skipif(not (RENDER and os.path.exists(RENDER)), reason="no rectsample-render (RECTSAMPLE_RENDER)")
 @pytest.mark.parametrize("seed", [1, 2, 3, 4])
 @pytest.mark.parametrize("method", ["sr", "as"])
-def test_random_scene_matches_mitsuba(seed, method, tmp_path):
+@pytest.mark.parametrize("lights", [[], ["--all-lights"]], ids=["rect-lights", "all-lights"])
+def test_random_scene_matches_mitsuba(seed, method, lights, tmp_path):
     """Scenes nobody picked (random_scene.py): boxes, quads and 1-3 rectangle lights of any size and
-    orientation, some seen directly, some facing away."""
+    orientation, some seen directly, some facing away; with --all-lights also emissive spheres and
+    polygons (mesh emitters) and punctual point and directional lights."""
     scene = tmp_path / ("random%d.gltf" % seed)
-    subprocess.run([sys.executable, str(RANDOM_SCENE), str(seed), str(scene)], check=True)
+    subprocess.run([sys.executable, str(RANDOM_SCENE), str(seed), str(scene)] + lights, check=True)
     ours = tmp_path / "ours.exr"
     subprocess.run([RENDER, str(scene), "-o", str(ours), "--stderr-out", str(tmp_path / "ours_err.exr"), "--width", "64",
                     "--height", "64", "--spp", "64", "--method", method, "--seed", "3", "--quiet", "--no-png"], check=True)
