@@ -152,15 +152,21 @@ def polygon(radius, sides):
     return positions, [[0, 0, 1]] * len(positions), [i for k in range(sides) for i in (0, 1 + k, 1 + (k + 1) % sides)]
 
 
+def emissive(b, rng, strength, size):
+    """An emissive material (black base): a random colour, 40% double-sided, emissive strength
+    uniform in [1, strength] / size (smaller emitters brighter)."""
+    return b.material({"emissiveFactor": [rng.uniform(0.3, 1) for _ in range(3)],
+                       "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
+                       "doubleSided": rng.random() < 0.4,
+                       "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": rng.uniform(1, strength) / size}}})
+
+
 def other_lights(seed, b):
     """--all-lights: emissive meshes that are not rectangles and punctual lights, from their own stream."""
     rng = random.Random(seed * 7919 + 1)
     for _ in range(rng.randint(1, 2)):
         radius = rng.choice([0.05, 0.2, 0.5, 1.0])
-        m = b.material({"emissiveFactor": [rng.uniform(0.3, 1) for _ in range(3)],
-                        "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
-                        "doubleSided": rng.random() < 0.4,
-                        "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": rng.uniform(1, 10) / radius}}})
+        m = emissive(b, rng, 10, radius)
         shape = sphere(radius, rng.randint(4, 10), rng.randint(6, 16)) if rng.random() < 0.5 else \
             polygon(radius, rng.randint(3, 8))
         b.node({"mesh": b.mesh(*shape, m), "rotation": random_rotation(rng),
@@ -195,10 +201,7 @@ def scene(seed, all_lights=False):
                 "translation": [rng.uniform(-2, 2), rng.uniform(0.3, 2), rng.uniform(-2, 2)]})
     for _ in range(rng.randint(1, 3)):
         side = rng.choice([0.05, 0.3, 1.0, 2.5])
-        m = b.material({"emissiveFactor": [rng.uniform(0.3, 1) for _ in range(3)],
-                        "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0},
-                        "doubleSided": rng.random() < 0.4,
-                        "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": rng.uniform(1, 20) / side}}})
+        m = emissive(b, rng, 20, side)
         position = [rng.uniform(-2.5, 2.5), rng.uniform(0.2, 3.5), rng.uniform(-2.5, 2.5)]
         # the quad's front (+z) faces the floor point: facing() turns -z towards it, so aim away
         target = [rng.uniform(-1, 1), 0, rng.uniform(-1, 1)]
