@@ -339,18 +339,20 @@ struct integrator_base {
         m.wi = d * float(1 / std::sqrt(d2));
         const double cl = -double(rectsample::dot(E.normals[k], m.wi));  // > 0: p sees the front face
         if (!(cl > 0) && !(E.two_sided && cl < 0)) return m;
-        const double pdf = d2 / (std::abs(cl) * E.area);
-        if (!(pdf > 0) || !(pdf < double(std::numeric_limits<float>::max()))) return m;
-        m.pdf = float(pdf);
-        m.radiance = s.emission_at(t, b1, b2);
+        m.pdf = area_density(d2, cl, E.area);
+        if (m.pdf > 0.f) m.radiance = s.emission_at(t, b1, b2);
         return m;
     }
     /// The density mesh_sample draws the hit e with, seen from p (for the MIS weight of a BSDF sample).
     float mesh_pdf(const mesh_emitter& E, const hit_info& e, const v3& p) const {
         const v3 d = e.p - p;
         const double d2 = double(rectsample::dot(d, d));
-        const double cl = std::abs(double(rectsample::dot(e.ng, d))) / std::sqrt(d2);
-        const double pdf = d2 / (cl * E.area);
+        return area_density(d2, double(rectsample::dot(e.ng, d)) / std::sqrt(d2), E.area);
+    }
+    /// Uniform density over area A in solid angle, d^2 / (|cos theta'| A), 0 where it is not a
+    /// positive float.
+    static float area_density(double d2, double cos_light, double area) {
+        const double pdf = d2 / (std::abs(cos_light) * area);
         return pdf > 0 && pdf < double(std::numeric_limits<float>::max()) ? float(pdf) : 0.f;
     }
 
