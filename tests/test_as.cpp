@@ -137,6 +137,38 @@ TEMPLATE_TEST_CASE("as-progressive: round trip and pdf by direction", "[as][inve
     REQUIRE(checked == 1200);
 }
 
+TEMPLATE_TEST_CASE("as-progressive: the sampler-free pdf by direction equals the sampler's pdf", "[as][pdf]", float,
+                   double) {
+    // as_progressive_sampler<T>::pdf(light, p, wi) runs only the part of the setup pdf() needs:
+    // the same code, so the same value, up to a compiler contracting a * b + c into an FMA
+    // differently in the two inlining contexts (this test may be built with FMA).
+    using T = TestType;
+    const double tol = std::is_same<T, float>::value ? 1e-6 : 1e-14;
+    std::mt19937_64 g(21);
+    std::uniform_real_distribution<double> U(0, 1);
+    int compared = 0, on_light = 0;
+    for (int c = 0; c < 1000; ++c) {
+        const auto s = to<T>(draw(categories[c % 5], g));
+        const as_progressive_sampler<T> S(s.light, s.p);
+        for (int k = 0; k < 4; ++k) {
+            const double z = 2 * U(g) - 1, a = 6.283185307179586 * U(g), r = std::sqrt(1 - z * z);
+            // towards the light (sampled) and a uniformly random direction (mostly off it)
+            const vec3<T> ws[2] = {S.sample(vec2<T>{T(U(g)), T(U(g))}).wi,
+                                   vec3<T>{T(r * std::cos(a)), T(r * std::sin(a)), T(z)}};
+            for (const vec3<T>& w : ws) {
+                const T q = as_progressive_sampler<T>::pdf(s.light, s.p, w), qs = S.pdf(w);
+                INFO("configuration " << c << " (" << categories[c % 5] << "): " << q << " vs " << qs);
+                REQUIRE(std::abs(double(q) - double(qs)) <= tol * double(qs));  // (0 == 0 off the light)
+                ++compared;
+                on_light += qs > 0;
+            }
+        }
+    }
+    INFO("compared " << compared << " directions, " << on_light << " on the light");
+    REQUIRE(compared == 8000);
+    REQUIRE(on_light > compared / 3);
+}
+
 TEST_CASE("as: float invert(wi, uv) returns u where the direction alone cannot (tiny, glancing-outside, huge)", "[as][inverse]") {
     // a float direction fixes the point on a tiny light only to ~6e-3 of its side; the rectangle
     // parameters fix it (rect_view::at_uv). Stratified as (u-form over 4 x 4 cells) as well.
@@ -426,6 +458,7 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
         }
         const light_sample<V> lv = SV.sample(u);
         const V pdv = SV.pdf(lv.wi);
+        const V pdv_free = as_progressive_sampler<V>::pdf(rv, pv, lv.wi);  // the sampler-free form, per lane
         const light_inverse<V> iv = SV.invert(lv.wi, lv.uv);
         for (std::size_t l = 0; l < W; ++l) {
             const as_progressive_sampler<float> S(sc[l].light, sc[l].p);
@@ -439,6 +472,7 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
             const float ps = S.pdf(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]});
             if (std::abs(dot(ls.wi, sc[l].light.n)) > 1e-2f)
                 REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-4 * std::abs(double(ps)));
+            REQUIRE(std::abs(double(pdv_free[l]) - double(pdv[l])) <= 1e-6 * double(pdv[l]));
             // the inverse from the packet's own direction and uv, against the scalar one of the same inputs
             const light_inverse<float> is = S.invert(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]},
                                                      vec2<float>{lv.uv.x[l], lv.uv.y[l]});

@@ -72,8 +72,8 @@ struct as_axis {
 /// law-of-cosines acos, which loses all digits for small angles).
 template <class T>
 RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D,
-                                             const T& theta, const T& phi_f, const mask_t<T>& force_uniform,
-                                             const T& k, const as_params& prm) {
+                                             const T& theta, const T& phi_f, const T& far, const T& near,
+                                             const mask_t<T>& force_uniform, const T& k, const as_params& prm) {
     as_axis<T> A;
     A.x0 = x0;
     A.x1 = x1;
@@ -83,14 +83,12 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
     // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1): accurate for every Theta in (0, pi)
     A.theta = theta;
     A.phi_f = phi_f;
-    // distances from the foot to the farthest and nearest points of [x0, x1] (x0 < x1)
-    const T far = as_max(-x0, x1);
-    const T near = as_max(as_max(x0, -x1), lit<T>(0));
+    // (far, near: distances from the foot to the farthest and nearest points of [x0, x1])
     // equiangular density ratio max/min = (D^2 + far^2) / (D^2 + near^2)
     const mask_t<T> flat = far * far - near * near <= lit<T>(prm.uniform_tol) * (D * D + near * near);
     const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
-    // theta is finite and > 0 here unless D or the interval is degenerate
-    const mask_t<T> bad_theta = !as_and<mask_t<T>>(A.theta > lit<T>(0), A.theta < lit<T>(4));
+    // theta = atan2(D len, .) is in [0, pi] or NaN; > 0 unless D or the interval is degenerate
+    const mask_t<T> bad_theta = !(A.theta > lit<T>(0));
     A.uniform = as_or<mask_t<T>>(as_or<mask_t<T>>(force_uniform, flat), as_or<mask_t<T>>(spike, bad_theta));
     // equiangular D / (D^2 Theta + Theta x^2); uniform 1 / (len + 0 x^2); lengths scaled by k
     const T Dk = D * k;
@@ -250,7 +248,10 @@ struct as_setup {
     T k;       ///< power of two near 1 / (largest extent of the frame): the densities' scale
     T h_k;     ///< h_safe * k
 
-    RECTSAMPLE_AS_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm) : v(light, p) {
+    /// The setup; with full = false, only what the density reads (pdf by direction: no 1 / area,
+    /// 1 / h or cdf scales; those are left zero).
+    RECTSAMPLE_AS_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full = true)
+        : v(light, p) {
         const T h = v.f.h;
         const T hh = h * h;
         // centre of the light relative to the foot of p (T precision is enough for the
@@ -284,18 +285,24 @@ struct as_setup {
         const T eps = lit<T>(prm.taylor_eps);
         const T area = light.lx * light.ly;
         const mask_t<T> taylor = area < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + hh);
-        const T inv_area = lit<T>(1) / area;
+        const T inv_area = full ? lit<T>(1) / area : lit<T>(0);
         // tan(Theta) = D (x1 - x0) / (D^2 + x0 x1), accurate for every Theta in (0, pi); phi_f = atan(-x0 / D)
         T tx, ty, fx, fy;
         angles(dx, v.f.x0, v.f.x1, light.lx, dy, v.f.y0, v.f.y1, light.ly, tx, fx, ty, fy);
+        // farthest distances from the foot along each axis: max(|x0|, |x1|) = max(-x0, x1) (x0 < x1)
+        const T xf = as_max(-v.f.x0, v.f.x1), yf = as_max(-v.f.y0, v.f.y1);
         // (exact: a power of two; from the frame, finite where valid)
-        const T m = as_max(as_max(as_max(abs(v.f.x0), abs(v.f.x1)), as_max(abs(v.f.y0), abs(v.f.y1))), h);
-        k = inverse_power_of_two(m);
-        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, taylor, k, prm);
-        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, taylor, k, prm);
+        k = inverse_power_of_two(as_max(as_max(xf, yf), h));
+        // the regime tests' nearest distances: for the pdf alone xn, yn above (maxss); in the
+        // sampler the same values as compares the predictor speculates past, which shortens
+        // the map's chain (benchmarks/ab: sample1 -2.8%, the sampler's pdf +7%; docs/methods/as.md sec. 9)
+        const T xr = full ? as_max(as_max(v.f.x0, -v.f.x1), lit<T>(0)) : xn;
+        const T yr = full ? as_max(as_max(v.f.y0, -v.f.y1), lit<T>(0)) : yn;
+        ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, xf, xr, taylor, k, prm);
+        ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, yf, yr, taylor, k, prm);
         h_safe = detail::as_sel<T>(v.f.valid, h, lit<T>(1));
         h_k = h_safe * k;
-        inv_h = lit<T>(1) / h_safe;
+        inv_h = full ? lit<T>(1) / h_safe : lit<T>(0);
     }
 
     /// The four setup angles (memo sec. 3.2's Theta and Gamma, and the anchor switches).
@@ -382,17 +389,25 @@ public:
         return detail::sanitize(r);
     }
 
+    /// pdf by direction with only the part of the setup it needs (frame, lines, angles, regimes):
+    /// what a renderer's MIS weight calls for a BSDF-sampled direction. Equal to
+    /// as_progressive_sampler(light, p, prm).pdf(wi) (the same code; up to a compiler's FMA
+    /// contraction, which may differ between the two inlining contexts).
+    RECTSAMPLE_AS_INLINE static T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>& wi,
+                                      const as_params& prm = as_params::defaults<scalar_t<T>>()) {
+        return as_progressive_sampler(light, p, prm, false).pdf(wi);
+    }
+
     /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
     RECTSAMPLE_AS_INLINE T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
-        T x, y;
-        s_.hit_xy(h, wi, x, y);
+        // the hit's foot-relative coordinates, not clamped: the density is smooth across the
+        // tolerance as_hit allows beyond the edges, and off the light the result is 0 anyway
         const T k = s_.k;
+        const T x = h.t * dot(wi, s_.v.ux), y = h.t * dot(wi, s_.v.uy);
         const T pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, h.t * k, s_.h_k);
-        // pdf > 0 && pdf < inf (false for NaN)
-        const mask ok = detail::as_and<mask>(
-            h.inside,
-            detail::as_and<mask>(pdf > lit<T>(0), pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity())));
+        // every factor is >= 0 on the light: pdf is >= 0, inf or NaN (a NaN compares false)
+        const mask ok = detail::as_and<mask>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
         return detail::as_sel<T>(ok, pdf, lit<T>(0));
     }
 
@@ -407,6 +422,9 @@ public:
     mask uniform_y() const { return s_.ay.uniform; }
 
 private:
+    RECTSAMPLE_AS_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full)
+        : s_(light, p, prm, full) {}
+
     light_inverse<T> invert_at(const typename detail::as_setup<T>::inverse_point& q) const {
         const T top = lit<T>(one_minus_epsilon<T>());
         light_inverse<T> r;

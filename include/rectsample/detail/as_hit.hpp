@@ -21,10 +21,12 @@ RECTSAMPLE_AS_INLINE plane_hit<T> as_hit(const rect_view<T>& v, const vec3<T>& w
     using M = mask_t<T>;
     const M front = as_and<M>(as_and<M>(h.cos_light > lit<T>(0), v.f.valid),
                               h.t < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
-    const T grazing = as_sel<T>(front, h.t / h.cos_light, lit<T>(0));
-    const T tx = e * (abs(v.f.x0) + abs(v.f.x1) + grazing), ty = e * (abs(v.f.y0) + abs(v.f.y1) + grazing);
-    h.inside =
-        as_and<M>(as_and<M>(front, as_and<M>(h.a >= -tx, h.a <= v.lx + tx)), as_and<M>(h.b >= -ty, h.b <= v.ly + ty));
+    // the test a >= -tol, a <= lx + tol with tol = e (|x0| + |x1| + t / cos), times cos (> 0
+    // where it matters): no division, and no overflow of t / cos at grazing incidence
+    const T c = as_sel<T>(front, h.cos_light, lit<T>(0));
+    const T tx = e * ((abs(v.f.x0) + abs(v.f.x1)) * c + h.t), ty = e * ((abs(v.f.y0) + abs(v.f.y1)) * c + h.t);
+    h.inside = as_and<M>(as_and<M>(front, as_and<M>(h.a * c >= -tx, (h.a - v.lx) * c <= tx)),
+                         as_and<M>(h.b * c >= -ty, (h.b - v.ly) * c <= ty));
     h.a = as_clamp(h.a, lit<T>(0), v.lx);
     h.b = as_clamp(h.b, lit<T>(0), v.ly);
     return h;

@@ -78,6 +78,10 @@ struct as_progressive_adapter {
     as_progressive_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
         return as_progressive_sampler<Compute>(light, p, as_params::defaults<Target>());
     }
+    template <class T>
+    T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>&, const vec3<T>& wi) const {
+        return as_progressive_sampler<T>::pdf(light, p, wi, as_params::defaults<scalar_t<T>>());
+    }
 };
 
 /// Angular stratification, stratified form (memo Algorithm 1). The generic checks see it
