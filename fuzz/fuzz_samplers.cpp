@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 
 namespace {
 template <class T>
@@ -30,6 +32,14 @@ rectsample::vec3<T> take3(const std::uint8_t*& d, std::size_t& s) {
 void check(bool ok) {
     if (!ok) std::abort();
 }
+// adapters with a pdf by direction that builds no sampler (sr_sampler<T>::pdf, as_progressive_sampler<T>::pdf)
+template <class A, class T, class = void>
+struct has_free_pdf : std::false_type {};
+template <class A, class T>
+struct has_free_pdf<A, T, std::void_t<decltype(std::declval<const A&>().pdf(
+                              std::declval<const rectsample::rect<T>&>(), std::declval<const rectsample::vec3<T>&>(),
+                              std::declval<const rectsample::vec3<T>&>(), std::declval<const rectsample::vec3<T>&>()))>>
+    : std::true_type {};
 
 template <class T>
 void run(const std::uint8_t* data, std::size_t size) {
@@ -60,6 +70,12 @@ void run(const std::uint8_t* data, std::size_t size) {
             const T q = s.pdf(w);
             check(std::isfinite(q) && q >= 0);
             check(std::isfinite(s.pdf(ls.wi)));
+            if constexpr (has_free_pdf<std::decay_t<decltype(adapter)>, T>::value) {
+                // the same density as the sampler's (to rounding: the same code in another inlining context)
+                const T qf = adapter.pdf(r.value, p, n, w);
+                check(std::isfinite(qf) && qf >= 0);
+                check(std::abs(double(qf) - double(q)) <= 1e-4 * double(q));
+            }
             if constexpr (std::decay_t<decltype(adapter)>::has_inverse) {
                 auto in_unit = [](const auto& iv) {
                     return std::isfinite(iv.u.x) && std::isfinite(iv.u.y) && iv.u.x >= 0 && iv.u.x < 1 && iv.u.y >= 0 &&
