@@ -158,6 +158,8 @@ int main(int argc, char** argv) {
     for (category c : cs) {
         register_simd<area_sampler<P>>("area", c);
         if (std::find(methods.begin(), methods.end(), "sr") != methods.end()) register_simd<sr_sampler<P>>("sr", c);
+        if (std::find(methods.begin(), methods.end(), "as-progressive") != methods.end())
+            register_simd<as_progressive_sampler<P>>("as-progressive", c);
     }
 #endif
     int rargc = static_cast<int>(rest.size());
