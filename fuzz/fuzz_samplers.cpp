@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <type_traits>
-#include <utility>
 
 namespace {
 template <class T>
@@ -32,14 +31,6 @@ rectsample::vec3<T> take3(const std::uint8_t*& d, std::size_t& s) {
 void check(bool ok) {
     if (!ok) std::abort();
 }
-// adapters with a pdf by direction that builds no sampler (sr_sampler<T>::pdf, as_progressive_sampler<T>::pdf)
-template <class A, class T, class = void>
-struct has_free_pdf : std::false_type {};
-template <class A, class T>
-struct has_free_pdf<A, T, std::void_t<decltype(std::declval<const A&>().pdf(
-                              std::declval<const rectsample::rect<T>&>(), std::declval<const rectsample::vec3<T>&>(),
-                              std::declval<const rectsample::vec3<T>&>(), std::declval<const rectsample::vec3<T>&>()))>>
-    : std::true_type {};
 
 template <class T>
 void run(const std::uint8_t* data, std::size_t size) {
@@ -70,7 +61,7 @@ void run(const std::uint8_t* data, std::size_t size) {
             const T q = s.pdf(w);
             check(std::isfinite(q) && q >= 0);
             check(std::isfinite(s.pdf(ls.wi)));
-            if constexpr (has_free_pdf<std::decay_t<decltype(adapter)>, T>::value) {
+            if constexpr (testing::has_direct_pdf<std::decay_t<decltype(adapter)>, T>::value) {
                 // the same density as the sampler's (to rounding: the same code in another inlining context)
                 const T qf = adapter.pdf(r.value, p, n, w);
                 check(std::isfinite(qf) && qf >= 0);

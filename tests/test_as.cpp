@@ -399,6 +399,7 @@ TEMPLATE_TEST_CASE("as: bad input gives valid = false, pdf 0 and no NaN", "[as][
             }
         }
         REQUIRE(P.pdf(down) == T(0));
+        REQUIRE(as_progressive_sampler<T>::pdf(b.light, b.p, down) == T(0));  // (no sampler built)
         REQUIRE(S.pdf(down) == T(0));
         REQUIRE_FALSE(P.invert(down).valid);
         REQUIRE_FALSE(S.invert(down).valid);

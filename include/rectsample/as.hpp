@@ -325,10 +325,17 @@ struct as_setup {
     }
 
     /// Foot-relative coordinates of where wi meets the light's plane (computed from the
-    /// direction, not as a + x0, to keep precision near the foot).
+    /// direction, not as a + x0, to keep precision near the foot); up to as_hit's tolerance
+    /// beyond the edges.
+    RECTSAMPLE_AS_INLINE void hit_foot(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
+        x = hit.t * dot(wi, v.ux);
+        y = hit.t * dot(wi, v.uy);
+    }
+    /// The same, clamped onto the light (for locating a cell).
     RECTSAMPLE_AS_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
-        x = as_clamp(hit.t * dot(wi, v.ux), ax.x0, ax.x1);
-        y = as_clamp(hit.t * dot(wi, v.uy), ay.x0, ay.x1);
+        hit_foot(hit, wi, x, y);
+        x = as_clamp(x, ax.x0, ax.x1);
+        y = as_clamp(y, ay.x0, ay.x1);
     }
 
     /// A point for the inverses, clamped onto the light: foot-relative (x, y), corner-relative
@@ -404,7 +411,8 @@ public:
         // the hit's foot-relative coordinates, not clamped: the density is smooth across the
         // tolerance as_hit allows beyond the edges, and off the light the result is 0 anyway
         const T k = s_.k;
-        const T x = h.t * dot(wi, s_.v.ux), y = h.t * dot(wi, s_.v.uy);
+        T x, y;
+        s_.hit_foot(h, wi, x, y);
         const T pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, h.t * k, s_.h_k);
         // every factor is >= 0 on the light: pdf is >= 0, inf or NaN (a NaN compares false)
         const mask ok = detail::as_and<mask>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));

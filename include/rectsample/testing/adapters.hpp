@@ -27,7 +27,19 @@
 #include "../sr_cosine.hpp"
 #include "../stratify.hpp"
 
+#include <type_traits>
+#include <utility>
+
 namespace rectsample::testing {
+
+/// Adapters may offer pdf(light, p, n, wi) without building a sampler (the setup pdf by direction
+/// needs: sr_sampler<T>::pdf, as_progressive_sampler<T>::pdf); the pdf benchmark then measures that,
+/// as a renderer's MIS would call it, and the fuzz target checks it against the sampler's pdf.
+template <class A, class T, class = void> struct has_direct_pdf : std::false_type {};
+template <class A, class T>
+struct has_direct_pdf<A, T, std::void_t<decltype(std::declval<const A&>().pdf(
+                                std::declval<const rect<T>&>(), std::declval<const vec3<T>&>(),
+                                std::declval<const vec3<T>&>(), std::declval<const vec3<T>&>()))>> : std::true_type {};
 
 /// The baseline: uniform area sampling.
 struct area_adapter {

@@ -88,14 +88,6 @@ struct has_native_estimator<A, T, std::void_t<decltype(std::declval<const A&>().
                                        std::declval<const vec3<T>&>(), 4, 4, std::declval<T (*)(const vec3<T>&)>(),
                                        std::declval<vec2<T> (*)()>()))>> : std::true_type {};
 
-/// Adapters may offer pdf(light, p, n, wi) without building a sampler (the setup pdf by direction
-/// needs, e.g. sr_sampler::pdf); the pdf benchmark then measures that, as a renderer's MIS would call it.
-template <class A, class T, class = void> struct has_direct_pdf : std::false_type {};
-template <class A, class T>
-struct has_direct_pdf<A, T, std::void_t<decltype(std::declval<const A&>().pdf(
-                                std::declval<const rect<T>&>(), std::declval<const vec3<T>&>(),
-                                std::declval<const vec3<T>&>(), std::declval<const vec3<T>&>()))>> : std::true_type {};
-
 /// Whether `op` applies to the adapter's sampler in precision T.
 template <class Adapter, class T>
 bool applies(bench_op op) {
