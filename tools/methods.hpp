@@ -32,14 +32,6 @@ inline std::vector<std::string> method_names() {
     return {"area", "aa", "aa-memo", "as", "as-progressive", "sr", "sr-nofix", "sr-cos"};
 }
 
-/// The nx x ny grid for n samples: nx the largest divisor of n not above sqrt(n).
-inline void grid_for(int n, int& nx, int& ny) {
-    nx = 1;
-    for (int d = 1; d * d <= n; ++d)
-        if (n % d == 0) nx = d;
-    ny = n / nx;
-}
-
 namespace detail {
 template <class A, class = void> struct has_estimator : std::false_type {};
 template <class A>
@@ -50,15 +42,15 @@ struct has_estimator<A, std::void_t<decltype(std::declval<const A&>().estimate(
 }  // namespace detail
 
 /// Each method's own estimator of the integral of g(wi) over the light's solid angle with n
-/// samples on an nx x ny grid (grid_for): the method's native strata and weights where it has
+/// samples on an nx x ny grid (strata_grid): the method's native strata and weights where it has
 /// them (AS, AA), jittered strata driving sample() otherwise. `next()` returns a vec2<T> in
 /// [0,1)^2. False if the method is unknown.
 template <class T, class G, class Next>
 bool estimate(std::string_view name, const rect<T>& light, const vec3<T>& p, const vec3<T>& n, int count, G&& g,
               Next&& next, double& result) {
     result = 0;
-    int nx, ny;
-    grid_for(count < 1 ? 1 : count, nx, ny);
+    const strata_grid grid = strata_grid::for_count(count < 1 ? 1 : count);
+    const int nx = grid.nx, ny = grid.ny;
     return with_method(name, [&](const auto& adapter) {
         using A = std::decay_t<decltype(adapter)>;
         if constexpr (detail::has_estimator<A>::value) {

@@ -9,6 +9,20 @@
 
 namespace rectsample {
 
+/// The grid for n samples: nx x ny = n strata with nx the largest divisor of n not above
+/// sqrt(n) (a square where n is one, else the most nearly square factorisation).
+struct strata_grid {
+    int nx = 1, ny = 1;
+    static strata_grid for_count(int n) {
+        strata_grid g;
+        if (n < 1) return g;
+        for (int d = 1; d * d <= n; ++d)
+            if (n % d == 0) g.nx = d;
+        g.ny = n / g.nx;
+        return g;
+    }
+};
+
 /// Point of stratum (i, j) of an nx x ny grid, jittered by xi in [0,1)^2; result in [0,1)^2.
 template <class T>
 vec2<T> stratum(int i, int j, int nx, int ny, const vec2<T>& xi) {
