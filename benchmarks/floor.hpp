@@ -19,8 +19,7 @@
 #pragma once
 
 #include <rectsample/area.hpp>
-#include <rectsample/detail/as_math.hpp>
-#include <rectsample/detail/fast_trig.hpp>
+#include <rectsample/detail/trig.hpp>
 
 namespace rectsample::bench {
 
@@ -134,16 +133,15 @@ public:
         Dx_ = detail::root(yn * yn + h2);
         Dy_ = detail::root(xn * xn + h2);
         // tan(Theta) = D lx / (D^2 + x0 x1)
-        detail::as_atan2_pair(Dx_ * v_.lx, Dx_ * Dx_ + v_.f.x0 * v_.f.x1, Dy_ * v_.ly, Dy_ * Dy_ + v_.f.y0 * v_.f.y1,
+        detail::atan2_pair(Dx_ * v_.lx, Dx_ * Dx_ + v_.f.x0 * v_.f.x1, Dy_ * v_.ly, Dy_ * Dy_ + v_.f.y0 * v_.f.y1,
                               theta_, gamma_);
         inv_tg_ = lit<T>(1) / (theta_ * gamma_ * v_.f.h);
     }
     mask valid() const { return v_.f.valid; }
 
     light_sample<T> sample(const vec2<T>& u) const {
-        T sx, cx, sy, cy;
-        detail::as_sincos(u.x * theta_, sx, cx);
-        detail::as_sincos(u.y * gamma_, sy, cy);
+        const detail::sin_cos<T> scx = detail::sincos_quadrant(u.x * theta_), scy = detail::sincos_quadrant(u.y * gamma_);
+        const T sx = scx.s, cx = scx.c, sy = scy.s, cy = scy.c;
         const T x0 = v_.f.x0, y0 = v_.f.y0;
         const T qx = Dx_ * cx - x0 * sx, qy = Dy_ * cy - y0 * sy;
         const T inv = lit<T>(1) / (qx * qy);

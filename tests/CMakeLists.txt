@@ -76,3 +76,30 @@ add_test(NAME packaging_add_subdirectory
           --build-generator ${CMAKE_GENERATOR} --build-options -DRECTSAMPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
           --test-command consumer)
 set_tests_properties(packaging_add_subdirectory PROPERTIES LABELS packaging)
+
+# --- every public header compiles on its own (nothing it uses comes from an earlier include):
+# one translation unit per header, built by the test (not by the default build)
+file(GLOB_RECURSE _public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/include/rectsample/*.hpp)
+find_package(benchmark CONFIG QUIET)
+set(_alone_sources)
+foreach(_h IN LISTS _public_headers)
+  if(_h STREQUAL "rectsample/testing/benchmark.hpp" AND NOT benchmark_FOUND)
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER ${_h} _id)
+  set(_src ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // and twice\n")
+  list(APPEND _alone_sources ${_src})
+endforeach()
+add_library(rectsample_headers_alone OBJECT EXCLUDE_FROM_ALL ${_alone_sources})
+target_link_libraries(rectsample_headers_alone PRIVATE rectsample::rectsample rectsample::testing rectsample_warnings Catch2::Catch2)
+if(benchmark_FOUND)
+  target_link_libraries(rectsample_headers_alone PRIVATE benchmark::benchmark)
+endif()
+target_compile_features(rectsample_headers_alone PRIVATE cxx_std_17)
+list(LENGTH _alone_sources _n_alone)
+add_test(NAME headers_compile_alone
+  COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target rectsample_headers_alone)
+set_tests_properties(headers_compile_alone PROPERTIES LABELS headers TIMEOUT 600)
+message(STATUS "rectsample: headers_compile_alone covers ${_n_alone} public headers")

@@ -51,7 +51,7 @@ TEST_CASE("aa: bias decreases with n toward 0; aa-memo tends to (pi/4) Omega / i
             const aa_sampler<double> A(s.light, s.p, n);
             const aa_sampler<double> M(s.light, s.p, n, aa_params::literal<double>());
             REQUIRE(A.valid());
-            REQUIRE_FALSE(A.taylor());
+            REQUIRE_FALSE(A.taylor_regime());
             mean_abs[k] += std::abs(aa_estimate(A, nf, reps, g) / exact - 1) / ncfg;
             memo_err[k] = std::max(memo_err[k], std::abs(aa_estimate(M, nf, reps, g) / exact / memo_limit - 1));
         }
@@ -97,7 +97,7 @@ TEST_CASE("aa: sec. 3.4 fallback for small lights gives the exact area weights (
     const vec3<double> p{1, 2, 5};
     for (const aa_params prm : {aa_params::defaults<float>(), aa_params::literal<float>()}) {
         const aa_sampler<double> A(r, p, 4, prm);
-        REQUIRE(A.taylor());
+        REQUIRE(A.taylor_regime());
         std::mt19937_64 g(13);
         const double exact = double(cosine_weighted_solid_angle(rect_cast<LD>(r), vec_cast<LD>(p)));
         REQUIRE(std::abs(aa_estimate(A, {0, 0, 1}, 200, g) / exact - 1) <= 1e-6);
@@ -106,7 +106,7 @@ TEST_CASE("aa: sec. 3.4 fallback for small lights gives the exact area weights (
     }
     // a unit light nearby is not in the fallback
     const auto u = make_rect(vec3<double>{0, 0, 0}, vec3<double>{1, 0, 0}, vec3<double>{0, 1, 0}).value;
-    REQUIRE_FALSE(aa_sampler<double>(u, p, 4).taylor());
+    REQUIRE_FALSE(aa_sampler<double>(u, p, 4).taylor_regime());
 }
 
 TEST_CASE("aa: eq. 2 evaluated without cancellation", "[aa][precision]") {
@@ -114,7 +114,7 @@ TEST_CASE("aa: eq. 2 evaluated without cancellation", "[aa][precision]") {
     const auto r = make_rect(vec3<float>{-0.5f, -0.5f, 0}, vec3<float>{1, 0, 0}, vec3<float>{0, 1, 0}).value;
     for (const float d : {0.5f, 10.f, 300.f}) {
         aa_params prm = aa_params::defaults<float>();
-        prm.taylor_eps = 0;  // keep the disk even where the light is small
+        prm.taylor = 0;  // keep the disk even where the light is small
         const aa_sampler<float> A(r, {0, 0, d}, 1, prm);
         const double R2 = 1.0 / 3.14159265358979323846, dd = double(d);
         const double ref = 2 * 3.14159265358979323846 * R2 / (dd * dd) /

@@ -53,7 +53,7 @@ double rel(T a, T b) {
 
 }  // namespace
 
-TEST_CASE("as: float polynomial atan2 and sincos", "[as][math]") {
+TEST_CASE("trig: float polynomial atan2 and sincos", "[as][math]") {
     std::mt19937_64 g(1);
     std::uniform_real_distribution<double> U(-1, 1);
     double worst_atan = 0, worst_sin = 0, worst_cos = 0;
@@ -61,20 +61,20 @@ TEST_CASE("as: float polynomial atan2 and sincos", "[as][math]") {
         const float y = float(U(g) * std::pow(10.0, 4 * U(g))), x = float(U(g) * std::pow(10.0, 4 * U(g)));
         const double ref = std::atan2(double(y), double(x));
         worst_atan =
-            std::max(worst_atan, std::abs(double(detail::as_atan2(y, x)) - ref) / std::max(std::abs(ref), 1e-30));
+            std::max(worst_atan, std::abs(double(detail::atan2_full(y, x)) - ref) / std::max(std::abs(ref), 1e-30));
         const float t = float((U(g) + 1) * 0.7853981633974483);
-        float s, c;
-        detail::as_sincos(t, s, c);
+        const detail::sin_cos<float> sc = detail::sincos_quadrant(t);
+        const float s = sc.s, c = sc.c;
         worst_sin = std::max(worst_sin, std::abs(double(s) - std::sin(double(t))) / std::sin(double(t) + 1e-30));
         worst_cos = std::max(worst_cos, std::abs(double(c) - std::cos(double(t))));
     }
     REQUIRE(worst_atan <= 4e-7);
     REQUIRE(worst_sin <= 4e-7);
     REQUIRE(worst_cos <= 2e-7);
-#ifdef RECTSAMPLE_AS_VEC4
+#ifdef RECTSAMPLE_HAS_ATAN2_X4
     const float ys[4] = {1.f, -2.f, 3e-8f, 0.f}, xs[4] = {-1.f, 1e-3f, 5.f, 0.f};
     float rs[4];
-    detail::as_atan2_x4(ys, xs, rs);
+    detail::atan2_x4(ys, xs, rs);
     for (int k = 0; k < 4; ++k) REQUIRE(std::abs(double(rs[k]) - std::atan2(double(ys[k]), double(xs[k]))) <= 4e-7);
 #endif
 }

@@ -4,6 +4,7 @@
 #include <rectsample/analytic.hpp>
 #include <rectsample/sr.hpp>
 #include <rectsample/sr_cosine.hpp>
+#include <rectsample/sr_textbook.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -386,21 +387,23 @@ TEST_CASE("sr: bad input gives valid false, pdf 0 and no NaN", "[sr]") {
     };
     const std::vector<bad_case> cases{{light, {0.5f, 0.5f, -1}}, {light, {0.5f, 0.5f, 0}}, {light, {nan, 0, 1}},
                                       {light, {0, inf, 1}},       {zero, {0, 0, 1}},        {light, {2, 2, -1e-30f}}};
-    for (const sr_params& prm : {sr_params::defaults<float>(), sr_params::nofix()})
-        for (const bad_case& c : cases) {
-            const sr_sampler<float> s(c.l, c.p, prm);
-            REQUIRE_FALSE(s.valid());
-            REQUIRE(s.solid_angle() == 0.0f);
-            const light_sample<float> x = s.sample({0.3f, 0.7f});
-            REQUIRE_FALSE(x.valid);
-            REQUIRE(x.pdf == 0.0f);
-            REQUIRE(std::isfinite(x.point.x + x.point.y + x.point.z + x.wi.x + x.wi.y + x.wi.z + x.distance));
-            REQUIRE(s.pdf(vec3<float>{0, 0, -1}) == 0.0f);
-            REQUIRE_FALSE(s.invert(vec3<float>{0, 0, -1}).valid);
-            const sr_cos_sampler<float> sc(c.l, c.p, vec3<float>{0, 0, 1}, prm);
-            REQUIRE_FALSE(sc.valid());
-            REQUIRE(sc.sample({0.3f, 0.7f}).pdf == 0.0f);
-        }
+    const auto check_invalid = [](const auto& s) {
+        REQUIRE_FALSE(s.valid());
+        REQUIRE(s.solid_angle() == 0.0f);
+        const light_sample<float> x = s.sample({0.3f, 0.7f});
+        REQUIRE_FALSE(x.valid);
+        REQUIRE(x.pdf == 0.0f);
+        REQUIRE(std::isfinite(x.point.x + x.point.y + x.point.z + x.wi.x + x.wi.y + x.wi.z + x.distance));
+        REQUIRE(s.pdf(vec3<float>{0, 0, -1}) == 0.0f);
+        REQUIRE_FALSE(s.invert(vec3<float>{0, 0, -1}).valid);
+    };
+    for (const bad_case& c : cases) {
+        check_invalid(sr_sampler<float>(c.l, c.p));
+        check_invalid(sr_textbook_sampler<float>(c.l, c.p));
+        const sr_cos_sampler<float> sc(c.l, c.p, vec3<float>{0, 0, 1});
+        REQUIRE_FALSE(sc.valid());
+        REQUIRE(sc.sample({0.3f, 0.7f}).pdf == 0.0f);
+    }
     // a valid setup: directions that miss, NaN directions
     const sr_sampler<float> s(light, {0.5f, 0.5f, 1});
     REQUIRE(s.valid());
@@ -415,11 +418,12 @@ TEST_CASE("sr: bad input gives valid false, pdf 0 and no NaN", "[sr]") {
     REQUIRE_FALSE(sr_cos_sampler<float>(light, {0.5f, 0.5f, 1}, vec3<float>{nan, 0, 1}).valid());
 }
 
-TEST_CASE("sr-nofix: the textbook map is selectable and agrees with sr on typical configurations", "[sr]") {
+TEST_CASE("sr-nofix: the textbook map agrees with sr on typical configurations", "[sr]") {
     rng r(7);
     for (int k = 0; k < 200; ++k) {
         const setup s = r.typical();
-        const sr_sampler<double> a(s.light, s.p), b(s.light, s.p, sr_params::nofix());
+        const sr_sampler<double> a(s.light, s.p);
+        const sr_textbook_sampler<double> b(s.light, s.p);
         REQUIRE(bool(a.valid()) == bool(b.valid()));
         if (!a.valid()) continue;
         REQUIRE(rel_err(b.solid_angle(), a.solid_angle()) <= 1e-9L);
@@ -684,26 +688,26 @@ TEST_CASE("sr: pdf by direction of a direction grazing a far light is 0, never n
 }
 
 TEST_CASE("sr-nofix: a valid sample always has a unit direction and a finite distance (fuzzer find)", "[sr]") {
-    // libFuzzer (fuzz/fuzz_samplers.cpp, 2026-12-16): a 6e32 light; the textbook map's products
-    // overflow and it returned valid = true with wi = 0 and distance = inf. Such a sample is now
-    // invalid (detail::finish tests |wi| and the distance too), in every sampler.
+    // A 6e32 light (found by fuzz/fuzz_samplers.cpp): the textbook map's products overflow to wi = 0
+    // and distance = inf; detail::sanitize makes such a sample invalid, in every sampler.
     const auto r = make_rect<float>({3.43617659e+10f, 1.47573944e+20f, 8192.01562f},
                                     {4.3751669e-11f, -6.23577594e+32f, 1.0647663e+18f}, {-2.21452618e+32f, 0, 0});
     REQUIRE(r.ok());
     const vec3<float> p{0, 0, 0};
-    for (const sr_params& prm : {sr_params::defaults<float>(), sr_params::nofix()}) {
-        const sr_sampler<float> s(r.value, p, prm);
+    const auto check = [](const auto& s) {
         for (float u : {0.0f, 0.3f, 0.7f}) {
             const light_sample<float> ls = s.sample({u, 0.0f});
             if (!ls.valid) continue;
             REQUIRE(std::isfinite(ls.distance));
             REQUIRE(std::abs(length(ls.wi) - 1.0f) < 1e-5f);
         }
-    }
+    };
+    check(sr_sampler<float>(r.value, p));
+    check(sr_textbook_sampler<float>(r.value, p));
 }
 
 TEST_CASE("sr: the direction and distance are those of the returned point at the limits of float (fuzzer finds)", "[sr]") {
-    // libFuzzer, 2026-12-16. (1) A point 1.7e-8 above the corner of a 2 x 3e-6 light, u.x a
+    // Found by fuzz/fuzz_samplers.cpp. (1) A point 1.7e-8 above the corner of a 2 x 3e-6 light, u.x a
     // denormal: the map's 1 / distance lost its precision (|wi| = 1.0009); it is now taken from
     // the point whenever the two disagree. (2) A light 1e8 times longer than wide seen from 1e-24
     // of its length above its plane: the setup's squares underflow (pdf 1e14 too small, |wi| =

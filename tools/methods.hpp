@@ -1,5 +1,5 @@
-// tools/methods.hpp - the project's registry of selectable methods, by name, for
-// rectsample-stress, rectsample-bench, rectsample-estimate and the study. One line per method.
+// tools/methods.hpp - the registry's methods (rectsample/methods.hpp) by name, for
+// rectsample-stress, rectsample-bench and rectsample-estimate, and each method's own estimator.
 #pragma once
 
 #include <rectsample/stratify.hpp>
@@ -13,24 +13,13 @@
 
 namespace rectsample::tools {
 
-/// Call f(adapter) for the method called `name`; false if there is none.
+/// Call f(adapter) for the registered method called `name` (rectsample/methods.hpp); false if there is none.
 template <class F>
 bool with_method(std::string_view name, F&& f) {
-    using namespace rectsample::testing;
-    if (name == "area") return f(area_adapter{}), true;
-    if (name == "sr") return f(sr_adapter{}), true;
-    if (name == "sr-nofix") return f(sr_nofix_adapter{}), true;
-    if (name == "sr-cos") return f(sr_cos_adapter{}), true;
-    if (name == "as") return f(as_adapter{}), true;
-    if (name == "as-progressive") return f(as_progressive_adapter{}), true;
-    if (name == "aa") return f(aa_adapter{}), true;
-    if (name == "aa-memo") return f(aa_memo_adapter{}), true;
-    return false;
+    return testing::with_method(name, f);
 }
 
-inline std::vector<std::string> method_names() {
-    return {"area", "aa", "aa-memo", "as", "as-progressive", "sr", "sr-nofix", "sr-cos"};
-}
+inline std::vector<std::string> method_names() { return methods::names(); }
 
 namespace detail {
 template <class A, class = void> struct has_estimator : std::false_type {};

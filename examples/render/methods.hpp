@@ -1,25 +1,16 @@
-// rectsample-render: every sampling method the renderer can use, in one place.
+// rectsample-render: how the renderer draws light samples with each method of the registry.
 //
-// A method is a small struct naming the library's sampler and two policies:
-//   make : how to build the sampler for one light and one shading point,
-//   draw : how to draw the nx x ny samples and their estimator weights into `draws`
-//          (the estimate is sum over samples of f(sample) * weight).
-// The shading loop (render.cpp) is a template over the method, so adding a method
-// is one line here (its struct) plus one line in `dispatch`. An unknown name is a clear
-// error, never a silent fallback.
+// The methods themselves are rectsample/methods.hpp's entries (sampler, how to build it, how
+// its estimator draws n samples); here each way of drawing fills `draws` with the nx x ny
+// samples and their estimator weights (the estimate is sum over samples of f(sample) * weight).
+// The shading loop (render.cpp) is a template over the method; a method added to the registry
+// is rendered with no edit here. An unknown name is a clear error, never a silent fallback.
 #pragma once
 
-#include <rectsample/area.hpp>
 #include <rectsample/light_sample.hpp>
-#include <rectsample/rect.hpp>
+#include <rectsample/methods.hpp>
 #include <rectsample/stratify.hpp>
 
-#include <rectsample/sr.hpp>
-#include <rectsample/sr_cosine.hpp>
-#include <rectsample/as.hpp>
-#include <rectsample/aa.hpp>
-
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -31,37 +22,7 @@ using vec3_t = rectsample::vec3<T>;
 using vec2_t = rectsample::vec2<T>;
 using sample_t = rectsample::light_sample<T>;
 
-// --- make policies: (light, shading point p, receiver normal n, strata nx, ny) -> sampler
-template <class S>
-struct make_p {  // S(light, p)
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p); }
-};
-template <class S>
-struct make_p_normal {  // S(light, p, receiver normal)
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int, int) { return S(l, p, n); }
-};
-template <class S>
-struct make_p_grid {  // S(light, p, nx, ny): samplers that stratify natively
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) { return S(l, p, nx, ny); }
-};
-template <class S>
-struct make_sr_nofix {  // S(light, p, sr_params::nofix()): Urena's textbook map, neither memo fix
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int, int) { return S(l, p, rectsample::sr_params::nofix()); }
-};
-template <class S>
-struct make_aa {  // S(light, p, nx, ny): nx x ny equal-area cells
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) {
-        return S(l, p, nx, ny, rectsample::aa_params::defaults<T>());
-    }
-};
-template <class S>
-struct make_aa_memo {  // the memo's literal disks
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t&, int nx, int ny) {
-        return S(l, p, nx, ny, rectsample::aa_params::literal<T>());
-    }
-};
-
-// --- draw policies: fill `draws` with the nx * ny samples and their estimator weights (the
+// --- how samples are drawn: fill `draws` with the nx * ny samples and their estimator weights (the
 //     estimate is sum over samples of f(sample) * weight); next() gives jitter in [0,1)^2
 
 /// The samples drawn at one shading point: ls[k] with weight w[k] (0: no contribution), k < n.
@@ -109,18 +70,6 @@ struct draw_stratified {
         }
     }
 };
-/// sample(i, j, xi) -> light_sample (the method stratifies itself): weight 1 / (N pdf).
-struct draw_indexed {
-    template <class S, class Next>
-    static void draw(const S& s, int nx, int ny, Next&& next, draws& d) {
-        const T inv_n = T(1) / T(nx * ny);
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-                const sample_t ls = s.sample(i, j, next());
-                if (ls.valid) d.push(ls, inv_n / ls.pdf);
-            }
-    }
-};
 /// sample_all(next, f(ls, 1/N)): the method marches its own cells (as.hpp): weight 1 / (N pdf).
 struct draw_all {
     template <class S, class Next>
@@ -142,49 +91,41 @@ struct draw_weighted {
     }
 };
 
-template <class S, template <class> class Make, class Draw, bool Square = false>
+/// The drawing of a registry entry's strata kind.
+template <rectsample::methods::strata K> struct draw_for;
+template <> struct draw_for<rectsample::methods::strata::jittered> { using type = draw_stratified; };
+template <> struct draw_for<rectsample::methods::strata::native> { using type = draw_all; };
+template <> struct draw_for<rectsample::methods::strata::weighted> { using type = draw_weighted; };
+
+/// The renderer's view of a registry entry M, in float.
+template <class M>
 struct method {
-    using sampler = S;
-    static constexpr bool square_grid = Square;  ///< needs --light-samples = n * n
-    static S make(const rect_t& l, const vec3_t& p, const vec3_t& n, int nx, int ny) {
-        return Make<S>::make(l, p, n, nx, ny);
+    using sampler = typename M::template sampler<T>;
+    static constexpr const char* name = M::name;
+    static constexpr bool square_grid = M::square_grid;  ///< needs --light-samples = n * n
+    static sampler make(const rect_t& l, const vec3_t& p, const vec3_t& n, int nx, int ny) {
+        return M::template make<T>(l, p, n, nx, ny);
     }
     template <class Next>
-    static void draw(const S& s, int nx, int ny, Next&& next, draws& d) { Draw::draw(s, nx, ny, next, d); }
+    static void draw(const sampler& s, int nx, int ny, Next&& next, draws& d) {
+        draw_for<M::kind>::type::draw(s, nx, ny, next, d);
+    }
 };
-
-// --- the methods: one line each ----------------------------------------------------------
-struct area_method : method<rectsample::area_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "area"; };
-struct sr_method : method<rectsample::sr_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "sr"; };
-struct sr_nofix_method : method<rectsample::sr_sampler<T>, make_sr_nofix, draw_stratified> { static constexpr const char* name = "sr-nofix"; };
-struct sr_cos_method : method<rectsample::sr_cos_sampler<T>, make_p_normal, draw_stratified> { static constexpr const char* name = "sr-cos"; };
-struct as_method : method<rectsample::as_sampler<T>, make_p_grid, draw_all> { static constexpr const char* name = "as"; };
-struct as_progressive_method : method<rectsample::as_progressive_sampler<T>, make_p, draw_stratified> { static constexpr const char* name = "as-progressive"; };
-struct aa_method : method<rectsample::aa_sampler<T>, make_aa, draw_weighted, true> { static constexpr const char* name = "aa"; };
-struct aa_memo_method : method<rectsample::aa_sampler<T>, make_aa_memo, draw_weighted, true> { static constexpr const char* name = "aa-memo"; };
 
 template <class M>
 struct tag {
     using type = M;
 };
 
-/// Call f(tag<M>{}) for the method called `name`; false if there is none.
+/// Call f(tag<method<M>>{}) for the registry entry M called `name`; false if there is none.
 template <class F>
 bool dispatch(const std::string& name, F&& f) {
-    if (name == area_method::name) return f(tag<area_method>{}), true;
-    if (name == sr_method::name) return f(tag<sr_method>{}), true;
-    if (name == sr_nofix_method::name) return f(tag<sr_nofix_method>{}), true;
-    if (name == sr_cos_method::name) return f(tag<sr_cos_method>{}), true;
-    if (name == as_method::name) return f(tag<as_method>{}), true;
-    if (name == as_progressive_method::name) return f(tag<as_progressive_method>{}), true;
-    if (name == aa_method::name) return f(tag<aa_method>{}), true;
-    if (name == aa_memo_method::name) return f(tag<aa_memo_method>{}), true;
-    return false;
+    return rectsample::methods::with_name(name, [&](auto m) { f(tag<method<decltype(m)>>{}); });
 }
 
-/// Every method name of issue 5, in the order of --help.
+/// Every method name, in the registry's order (that of --help).
 inline const std::vector<std::string>& all_names() {
-    static const std::vector<std::string> n{"area", "aa", "aa-memo", "as", "as-progressive", "sr", "sr-nofix", "sr-cos"};
+    static const std::vector<std::string> n = rectsample::methods::names();
     return n;
 }
 

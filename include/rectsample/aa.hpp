@@ -19,7 +19,7 @@
 
 #include "area.hpp"
 #include "detail/as_hit.hpp"
-#include "detail/as_math.hpp"
+#include "detail/trig.hpp"
 #include "light_sample.hpp"
 #include "rect.hpp"
 
@@ -31,7 +31,7 @@ struct aa_params {
     /// true: the memo's literal disk (radius delta / 2, on-axis, no obliquity) = "aa-memo".
     bool memo;
     /// Memo sec. 3.4: light disk ratio below which the weight is the area-sampling weight.
-    double taylor_eps;
+    double taylor;
 
     template <class S>
     static constexpr aa_params defaults() {
@@ -68,15 +68,15 @@ public:
         dy_ = light.ly / lit<T>(static_cast<long double>(ny_));
         inv_area_ = lit<T>(1) / (light.lx * light.ly);
         cell_area_ = dx_ * dy_;
-        const T rmin = detail::as_min(dx_, dy_) * lit<T>(0.5);
+        const T rmin = vmin(dx_, dy_) * lit<T>(0.5);
         k_ = prm.memo ? rmin * rmin : cell_area_ * lit<T>(0.31830988618379067154L);  // R^2
         oblique_ = !prm.memo;
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2
         const T xc = v_.f.x0 + light.lx * lit<T>(0.5), yc = v_.f.y0 + light.ly * lit<T>(0.5);
-        const T eps = lit<T>(prm.taylor_eps);
+        const T eps = lit<T>(prm.taylor);
         taylor_ =
             light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v_.f.h * v_.f.h);
-        inv_h_ = lit<T>(1) / detail::as_sel<T>(v_.f.valid, v_.f.h, lit<T>(1));
+        inv_h_ = lit<T>(1) / select<T>(v_.f.valid, v_.f.h, lit<T>(1));
     }
 
     mask valid() const { return v_.f.valid && mask(ok_); }
@@ -86,8 +86,8 @@ public:
     /// Cell (i, j) jittered by xi (memo sec. 3.1 steps 1-2) and its weight omega(C_k) (step 3, eq. 2).
     aa_sample<T> sample(int i, int j, const vec2<T>& xi) const {
         const T fi = lit<T>(static_cast<long double>(i)), fj = lit<T>(static_cast<long double>(j));
-        const T a = detail::as_clamp((fi + xi.x) * dx_, lit<T>(0), v_.lx);
-        const T b = detail::as_clamp((fj + xi.y) * dy_, lit<T>(0), v_.ly);
+        const T a = clamp((fi + xi.x) * dx_, lit<T>(0), v_.lx);
+        const T b = clamp((fj + xi.y) * dy_, lit<T>(0), v_.ly);
         aa_sample<T> r;
         r.ls = point(a, b, valid() && mask(i >= 0 && i < nx_ && j >= 0 && j < ny_));
         // cell centre relative to the foot of p
@@ -99,8 +99,8 @@ public:
         const T d = r.ls.distance;
         const T id = lit<T>(1) / d;  // sec. 3.4: |B_k| cos theta' / d^2, as dimensionless factors
         const T area_w = (cell_area_ * id * id) * (v_.f.h * id);
-        r.weight = detail::as_sel<T>(r.ls.valid, detail::as_sel<T>(taylor_, area_w, disk), lit<T>(0));
-        r.weight = detail::as_sel<T>(isfinite(r.weight), r.weight, lit<T>(0));
+        r.weight = select<T>(r.ls.valid, select<T>(taylor_, area_w, disk), lit<T>(0));
+        r.weight = select<T>(isfinite(r.weight), r.weight, lit<T>(0));
         return r;
     }
 
@@ -112,7 +112,7 @@ public:
     T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = detail::as_hit(v_, wi);
         const T pdf = h.t * h.t * inv_area_ / h.cos_light;
-        return detail::as_sel<T>(h.inside && valid() && isfinite(pdf), pdf, lit<T>(0));
+        return select<T>(h.inside && valid() && isfinite(pdf), pdf, lit<T>(0));
     }
 
     /// Inverse of the u-form.
@@ -120,7 +120,7 @@ public:
         const detail::plane_hit<T> h = detail::as_hit(v_, wi);
         light_inverse<T> r;
         const T top = lit<T>(one_minus_epsilon<T>());
-        r.u = {detail::as_clamp(h.a / v_.lx, lit<T>(0), top), detail::as_clamp(h.b / v_.ly, lit<T>(0), top)};
+        r.u = {clamp(h.a / v_.lx, lit<T>(0), top), clamp(h.b / v_.ly, lit<T>(0), top)};
         r.valid = h.inside && valid();
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
@@ -135,7 +135,7 @@ public:
     }
 
     /// True where the sec. 3.4 fallback is active (weights = exact area-sampling weights).
-    mask taylor() const { return taylor_; }
+    mask taylor_regime() const { return taylor_; }
 
 private:
     light_sample<T> point(const T& a, const T& b, const mask& ok) const {

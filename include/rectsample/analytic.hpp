@@ -11,7 +11,7 @@
 // loop) is scalar.
 #pragma once
 
-#include "rect.hpp"
+#include "view.hpp"
 
 #include <array>
 #include <cmath>

@@ -15,7 +15,7 @@
 
 #include "area.hpp"
 #include "detail/as_hit.hpp"
-#include "detail/as_math.hpp"
+#include "detail/trig.hpp"
 #include "detail/blend.hpp"
 #include "detail/power_of_two.hpp"
 #include "light_sample.hpp"
@@ -30,7 +30,7 @@ namespace rectsample {
 struct as_params {
     /// Memo sec. 3.4: if the light's disk ratio r = sqrt(A / pi) / |p - centre| is below this,
     /// both dimensions are sampled uniformly (pdf = d^2 / (cos theta' w h)).
-    double taylor_eps;
+    double taylor;
     /// Per dimension: if the equiangular density varies by less than this (max / min - 1)
     /// over the light, that dimension is sampled uniformly (the two differ by < this).
     double uniform_tol;
@@ -71,7 +71,7 @@ struct as_axis {
 /// Setup of one dimension (memo sec. 3.2; Theta by one merged atan2 instead of Algorithm 1's
 /// law-of-cosines acos, which loses all digits for small angles).
 template <class T>
-RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D,
+RECTSAMPLE_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& len, const T& inv_len, const T& D,
                                              const T& theta, const T& phi_f, const T& far, const T& near,
                                              const mask_t<T>& force_uniform, const T& k, const as_params& prm) {
     as_axis<T> A;
@@ -89,12 +89,12 @@ RECTSAMPLE_AS_INLINE as_axis<T> as_make_axis(const T& x0, const T& x1, const T& 
     const mask_t<T> spike = D <= lit<T>(prm.min_spread) * far;
     // theta = atan2(D len, .) is in [0, pi] or NaN; > 0 unless D or the interval is degenerate
     const mask_t<T> bad_theta = !(A.theta > lit<T>(0));
-    A.uniform = as_or<mask_t<T>>(as_or<mask_t<T>>(force_uniform, flat), as_or<mask_t<T>>(spike, bad_theta));
+    A.uniform = mask_or<mask_t<T>>(mask_or<mask_t<T>>(force_uniform, flat), mask_or<mask_t<T>>(spike, bad_theta));
     // equiangular D / (D^2 Theta + Theta x^2); uniform 1 / (len + 0 x^2); lengths scaled by k
     const T Dk = D * k;
-    A.alpha = as_sel<T>(A.uniform, lit<T>(1), Dk);
-    A.beta = as_sel<T>(A.uniform, len * k, Dk * Dk * A.theta);
-    A.gamma = as_sel<T>(A.uniform, lit<T>(0), A.theta);
+    A.alpha = select<T>(A.uniform, lit<T>(1), Dk);
+    A.beta = select<T>(A.uniform, len * k, Dk * Dk * A.theta);
+    A.gamma = select<T>(A.uniform, lit<T>(0), A.theta);
     return A;
 }
 
@@ -106,35 +106,35 @@ struct as_map_step {
 };
 
 template <class T>
-RECTSAMPLE_AS_INLINE as_map_step<T> as_axis_map_begin(const as_axis<T>& A, const T& u) {
+RECTSAMPLE_INLINE as_map_step<T> as_axis_map_begin(const as_axis<T>& A, const T& u) {
     const T w = u * A.theta;
     as_map_step<T> m;
     m.left = blend_mask<T>::less_equal(w, A.phi_f);
     const T ang = m.left(w, (lit<T>(1) - u) * A.theta);
-    T s, c;
-    as_sincos(ang, s, c);
+    const sin_cos<T> sc = sincos_quadrant(ang);
+    const T s = sc.s, c = sc.c;
     const T e = m.left(A.x0, A.x1);
     const T g = m.left(A.D, -A.D);
     const T k = m.left(A.x0, -A.x1);
-    m.q = detail::as_sel<T>(A.uniform, lit<T>(1), A.D * c - k * s);
+    m.q = select<T>(A.uniform, lit<T>(1), A.D * c - k * s);
     m.num_x = A.D * (e * c + g * s);
     m.num_a = (A.D * A.D + e * e) * s;  // distance from the anchor end, times q
     return m;
 }
 
 template <class T>
-RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const as_map_step<T>& m, const T& inv_q,
+RECTSAMPLE_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const as_map_step<T>& m, const T& inv_q,
                                           T& x, T& a) {
     const T xe = m.num_x * inv_q;
     const T de = m.num_a * inv_q;
     const T ae = m.left(de, A.len - de);
     const T xu = A.x0 + u * A.len;
-    T xr = detail::as_clamp(detail::as_sel<T>(A.uniform, xu, xe), A.x0, A.x1);
-    xr = detail::as_sel<T>(u <= lit<T>(0), A.x0, detail::as_sel<T>(u >= lit<T>(1), A.x1, xr));
-    T ar = detail::as_sel<T>(A.uniform, u * A.len, ae);
-    ar = detail::as_sel<T>(u <= lit<T>(0), lit<T>(0), detail::as_sel<T>(u >= lit<T>(1), A.len, ar));
+    T xr = clamp(select<T>(A.uniform, xu, xe), A.x0, A.x1);
+    xr = select<T>(u <= lit<T>(0), A.x0, select<T>(u >= lit<T>(1), A.x1, xr));
+    T ar = select<T>(A.uniform, u * A.len, ae);
+    ar = select<T>(u <= lit<T>(0), lit<T>(0), select<T>(u >= lit<T>(1), A.len, ar));
     x = xr;
-    a = detail::as_clamp(ar, lit<T>(0), A.len);
+    a = clamp(ar, lit<T>(0), A.len);
 }
 
 /// u in [0, 1] -> foot-relative x and corner-relative a = x - x0 (memo eq. 1, inverse cdf).
@@ -148,14 +148,14 @@ RECTSAMPLE_AS_INLINE void as_axis_map_end(const as_axis<T>& A, const T& u, const
 /// absolute precision D*eps near the foot, and a never comes from x - x0 (which would lose
 /// everything for a small light far from the foot).
 template <class T>
-RECTSAMPLE_AS_INLINE void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
+RECTSAMPLE_INLINE void as_axis_map(const as_axis<T>& A, const T& u, T& x, T& a) {
     const as_map_step<T> m = as_axis_map_begin(A, u);
     as_axis_map_end(A, u, m, lit<T>(1) / m.q, x, a);
 }
 
 /// Both dimensions at once: one division for the two maps (q is a length, q_x q_y cannot overflow).
 template <class T>
-RECTSAMPLE_AS_INLINE void as_map2(const as_axis<T>& X, const as_axis<T>& Y, const vec2<T>& u, T& x, T& a, T& y, T& b) {
+RECTSAMPLE_INLINE void as_map2(const as_axis<T>& X, const as_axis<T>& Y, const vec2<T>& u, T& x, T& a, T& y, T& b) {
     const as_map_step<T> mx = as_axis_map_begin(X, u.x), my = as_axis_map_begin(Y, u.y);
     const T inv = lit<T>(1) / (mx.q * my.q);
     as_axis_map_end(X, u.x, mx, my.q * inv, x, a);
@@ -165,16 +165,16 @@ RECTSAMPLE_AS_INLINE void as_map2(const as_axis<T>& X, const as_axis<T>& Y, cons
 /// Width of the cell [lo, hi] from whichever coordinate is more precise there: foot-relative
 /// x near the foot of p, corner-relative a elsewhere (a small light far away).
 template <class T>
-RECTSAMPLE_AS_INLINE T as_width(const as_axis<T>& A, const T& xlo, const T& xhi, const T& alo, const T& ahi) {
-    const mask_t<T> by_x = detail::as_max(abs(xlo), abs(xhi)) < A.len;
-    return detail::as_sel<T>(by_x, xhi - xlo, ahi - alo);
+RECTSAMPLE_INLINE T as_width(const as_axis<T>& A, const T& xlo, const T& xhi, const T& alo, const T& ahi) {
+    const mask_t<T> by_x = vmax(abs(xlo), abs(xhi)) < A.len;
+    return select<T>(by_x, xhi - xlo, ahi - alo);
 }
 
 /// Density per unit length of the regime's 1-D map at foot-relative x (memo eq. 1, pdf_W),
 /// as num / den so that the two dimensions and the solid-angle factor share one division:
 /// equiangular D / ((D^2 + x^2) Theta), uniform 1 / len; x in the setup's scale (times k).
 template <class T>
-RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, T& den) {
+RECTSAMPLE_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, T& den) {
     num = A.alpha;
     den = A.beta + A.gamma * (x * x);
 }
@@ -182,7 +182,7 @@ RECTSAMPLE_AS_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& nu
 /// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division; x, y, t, h in the
 /// setup's scale (times k: the pdf is scale-invariant, the products of five lengths are not).
 template <class T>
-RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
+RECTSAMPLE_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
                               const T& h) {
     T nx, dx, ny, dy;
     as_axis_density(X, x, nx, dx);
@@ -193,9 +193,9 @@ RECTSAMPLE_AS_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T&
 /// The cdf: u of foot-relative x, a = x - x0 (the inverse of as_axis_map).
 /// u Theta = angle between the rays to x0 and x = atan2(D a, D^2 + x x0).
 template <class T>
-RECTSAMPLE_AS_INLINE T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
-    const T ue = as_atan2(A.D * a, A.D * A.D + x * A.x0) / A.theta;
-    return detail::as_sel<T>(A.uniform, a * A.inv_len, ue);
+RECTSAMPLE_INLINE T as_axis_cdf(const as_axis<T>& A, const T& x, const T& a) {
+    const T ue = atan2_full(A.D * a, A.D * A.D + x * A.x0) / A.theta;
+    return select<T>(A.uniform, a * A.inv_len, ue);
 }
 
 /// Edges x_k = x(k / n), k = 0..n (foot-relative) and a_k (corner-relative), by Algorithm 1's
@@ -208,8 +208,8 @@ template <class T>
 void as_axis_march(const as_axis<T>& A, int n, T* xs, T* as) {
     const T nt = lit<T>(static_cast<long double>(n));
     const T delta = A.theta / nt;
-    T s, c;
-    as_sincos(delta, s, c);
+    const sin_cos<T> sc = sincos_quadrant(delta);
+    const T s = sc.s, c = sc.c;
     const T Ds = A.D * s, Dc = A.D * c, DD = A.D * A.D;
     xs[0] = A.x0;
     as[0] = lit<T>(0);
@@ -231,10 +231,10 @@ void as_axis_march(const as_axis<T>& A, int n, T* xs, T* as) {
         const T kt = lit<T>(static_cast<long double>(k));
         const mask_t<T> fwd = kt * delta <= A.phi_f;
         const T au = (kt / nt) * A.len;
-        const T xk = detail::as_sel<T>(A.uniform, A.x0 + au, detail::as_sel<T>(fwd, xf, xs[k]));
-        const T ak = detail::as_sel<T>(A.uniform, au, detail::as_sel<T>(fwd, af, as[k]));
-        xs[k] = detail::as_max(detail::as_clamp(xk, A.x0, A.x1), xs[k - 1]);
-        as[k] = detail::as_max(detail::as_clamp(ak, lit<T>(0), A.len), as[k - 1]);
+        const T xk = select<T>(A.uniform, A.x0 + au, select<T>(fwd, xf, xs[k]));
+        const T ak = select<T>(A.uniform, au, select<T>(fwd, af, as[k]));
+        xs[k] = vmax(clamp(xk, A.x0, A.x1), xs[k - 1]);
+        as[k] = vmax(clamp(ak, lit<T>(0), A.len), as[k - 1]);
     }
 }
 
@@ -250,7 +250,7 @@ struct as_setup {
 
     /// The setup; with full = false, only what the density reads (pdf by direction: no 1 / area,
     /// 1 / h or cdf scales; those are left zero).
-    RECTSAMPLE_AS_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full = true)
+    RECTSAMPLE_INLINE as_setup(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full = true)
         : v(light, p) {
         const T h = v.f.h;
         const T hh = h * h;
@@ -274,15 +274,15 @@ struct as_setup {
             const T cx = sqrt(ycw * ycw + hh), cy = sqrt(xcw * xcw + hh);
             if (prm.near_lines > 0) {
                 const T kn = lit<T>(prm.near_lines);
-                dx = detail::as_min(cx, kn * dx);
-                dy = detail::as_min(cy, kn * dy);
+                dx = vmin(cx, kn * dx);
+                dy = vmin(cy, kn * dy);
             } else {
                 dx = cx;
                 dy = cy;
             }
         }
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2 -> uniform area in both dimensions
-        const T eps = lit<T>(prm.taylor_eps);
+        const T eps = lit<T>(prm.taylor);
         const T area = light.lx * light.ly;
         const mask_t<T> taylor = area < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + hh);
         const T inv_area = full ? lit<T>(1) / area : lit<T>(0);
@@ -290,29 +290,29 @@ struct as_setup {
         T tx, ty, fx, fy;
         angles(dx, v.f.x0, v.f.x1, light.lx, dy, v.f.y0, v.f.y1, light.ly, tx, fx, ty, fy);
         // farthest distances from the foot along each axis: max(|x0|, |x1|) = max(-x0, x1) (x0 < x1)
-        const T xf = as_max(-v.f.x0, v.f.x1), yf = as_max(-v.f.y0, v.f.y1);
+        const T xf = vmax(-v.f.x0, v.f.x1), yf = vmax(-v.f.y0, v.f.y1);
         // (exact: a power of two; from the frame, finite where valid)
-        k = inverse_power_of_two(as_max(as_max(xf, yf), h));
+        k = inverse_power_of_two(vmax(vmax(xf, yf), h));
         // the regime tests' nearest distances: for the pdf alone xn, yn above (maxss); in the
         // sampler the same values as compares the predictor speculates past, which shortens
         // the map's chain (benchmarks/ab: sample1 -2.8%, the sampler's pdf +7%; docs/methods/as.md sec. 9)
-        const T xr = full ? as_max(as_max(v.f.x0, -v.f.x1), lit<T>(0)) : xn;
-        const T yr = full ? as_max(as_max(v.f.y0, -v.f.y1), lit<T>(0)) : yn;
+        const T xr = full ? vmax(vmax(v.f.x0, -v.f.x1), lit<T>(0)) : xn;
+        const T yr = full ? vmax(vmax(v.f.y0, -v.f.y1), lit<T>(0)) : yn;
         ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, xf, xr, taylor, k, prm);
         ay = as_make_axis(v.f.y0, v.f.y1, light.ly, light.lx * inv_area, dy, ty, fy, yf, yr, taylor, k, prm);
-        h_safe = detail::as_sel<T>(v.f.valid, h, lit<T>(1));
+        h_safe = select<T>(v.f.valid, h, lit<T>(1));
         h_k = h_safe * k;
         inv_h = full ? lit<T>(1) / h_safe : lit<T>(0);
     }
 
     /// The four setup angles (memo sec. 3.2's Theta and Gamma, and the anchor switches).
-    static RECTSAMPLE_AS_INLINE void angles(const T& dx, const T& x0, const T& x1, const T& lx, const T& dy,
+    static RECTSAMPLE_INLINE void angles(const T& dx, const T& x0, const T& x1, const T& lx, const T& dy,
                                             const T& y0, const T& y1, const T& ly, T& tx, T& fx, T& ty, T& fy) {
-#ifdef RECTSAMPLE_AS_VEC4
+#ifdef RECTSAMPLE_HAS_ATAN2_X4
         if constexpr (std::is_same<T, float>::value) {
             const float yy[4] = {dx * lx, -x0, dy * ly, -y0}, xx[4] = {dx * dx + x0 * x1, dx, dy * dy + y0 * y1, dy};
             float rr[4];
-            as_atan2_x4(yy, xx, rr);
+            atan2_x4(yy, xx, rr);
             tx = rr[0];
             fx = rr[1];
             ty = rr[2];
@@ -320,22 +320,22 @@ struct as_setup {
             return;
         }
 #endif
-        as_atan2_pair(dx * lx, dx * dx + x0 * x1, -x0, dx, tx, fx);
-        as_atan2_pair(dy * ly, dy * dy + y0 * y1, -y0, dy, ty, fy);
+        atan2_pair(dx * lx, dx * dx + x0 * x1, -x0, dx, tx, fx);
+        atan2_pair(dy * ly, dy * dy + y0 * y1, -y0, dy, ty, fy);
     }
 
     /// Foot-relative coordinates of where wi meets the light's plane (computed from the
     /// direction, not as a + x0, to keep precision near the foot); up to as_hit's tolerance
     /// beyond the edges.
-    RECTSAMPLE_AS_INLINE void hit_foot(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
+    RECTSAMPLE_INLINE void hit_foot(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
         x = hit.t * dot(wi, v.ux);
         y = hit.t * dot(wi, v.uy);
     }
     /// The same, clamped onto the light (for locating a cell).
-    RECTSAMPLE_AS_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
+    RECTSAMPLE_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
         hit_foot(hit, wi, x, y);
-        x = as_clamp(x, ax.x0, ax.x1);
-        y = as_clamp(y, ay.x0, ay.x1);
+        x = clamp(x, ax.x0, ax.x1);
+        y = clamp(y, ay.x0, ay.x1);
     }
 
     /// A point for the inverses, clamped onto the light: foot-relative (x, y), corner-relative
@@ -344,9 +344,9 @@ struct as_setup {
         T x, y, a, b;
         mask_t<T> in;
     };
-    RECTSAMPLE_AS_INLINE inverse_point on_light(const T& x, const T& y, const T& a, const T& b, const mask_t<T>& in) const {
-        return {as_clamp(x, ax.x0, ax.x1), as_clamp(y, ay.x0, ay.x1), as_clamp(a, lit<T>(0), ax.len),
-                as_clamp(b, lit<T>(0), ay.len), in};
+    RECTSAMPLE_INLINE inverse_point on_light(const T& x, const T& y, const T& a, const T& b, const mask_t<T>& in) const {
+        return {clamp(x, ax.x0, ax.x1), clamp(y, ay.x0, ay.x1), clamp(a, lit<T>(0), ax.len),
+                clamp(b, lit<T>(0), ay.len), in};
     }
 
     /// The point wi hits: coordinates from the wide hit (rect_view::wide_hit: the float hit_xy
@@ -361,7 +361,7 @@ struct as_setup {
     inverse_point point_at(const vec3<T>& wi, const vec2<T>& uv) const {
         const auto q = v.at_uv(uv);
         const foot_hit<T> fh = v.wide_hit(wi);
-        return on_light(as_sel<T>(q.wi_x, fh.x, q.x), as_sel<T>(q.wi_y, fh.y, q.y), q.a, q.b, q.in);
+        return on_light(select<T>(q.wi_x, fh.x, q.x), select<T>(q.wi_y, fh.y, q.y), q.a, q.b, q.in);
     }
 };
 
@@ -375,7 +375,7 @@ public:
     using scalar = T;
     using mask = mask_t<T>;
 
-    RECTSAMPLE_AS_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
+    RECTSAMPLE_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
                                                 const as_params& prm = as_params::defaults<scalar_t<T>>())
         : s_(light, p, prm) {}
 
@@ -384,7 +384,7 @@ public:
     const detail::rect_view<T>& view() const { return s_.v; }
 
     /// Memo eq. 1: pdf = f_x(x) f_y(y) d^2 / cos theta' = f_x f_y d^3 / h [1/sr], exact for each regime.
-    RECTSAMPLE_AS_INLINE light_sample<T> sample(const vec2<T>& u) const {
+    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const {
         T x, a, y, b;
         detail::as_map2(s_.ax, s_.ay, u, x, a, y, b);
         light_sample<T> r;
@@ -400,13 +400,13 @@ public:
     /// what a renderer's MIS weight calls for a BSDF-sampled direction. Equal to
     /// as_progressive_sampler(light, p, prm).pdf(wi) (the same code; up to a compiler's FMA
     /// contraction, which may differ between the two inlining contexts).
-    RECTSAMPLE_AS_INLINE static T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>& wi,
+    RECTSAMPLE_INLINE static T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>& wi,
                                       const as_params& prm = as_params::defaults<scalar_t<T>>()) {
         return as_progressive_sampler(light, p, prm, false).pdf(wi);
     }
 
     /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
-    RECTSAMPLE_AS_INLINE T pdf(const vec3<T>& wi) const {
+    RECTSAMPLE_INLINE T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         // the hit's foot-relative coordinates, not clamped: the density is smooth across the
         // tolerance as_hit allows beyond the edges, and off the light the result is 0 anyway
@@ -415,8 +415,8 @@ public:
         s_.hit_foot(h, wi, x, y);
         const T pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, h.t * k, s_.h_k);
         // every factor is >= 0 on the light: pdf is >= 0, inf or NaN (a NaN compares false)
-        const mask ok = detail::as_and<mask>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
-        return detail::as_sel<T>(ok, pdf, lit<T>(0));
+        const mask ok = mask_and<mask>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
+        return select<T>(ok, pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
@@ -430,14 +430,14 @@ public:
     mask uniform_y() const { return s_.ay.uniform; }
 
 private:
-    RECTSAMPLE_AS_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full)
+    RECTSAMPLE_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full)
         : s_(light, p, prm, full) {}
 
     light_inverse<T> invert_at(const typename detail::as_setup<T>::inverse_point& q) const {
         const T top = lit<T>(one_minus_epsilon<T>());
         light_inverse<T> r;
-        r.u = {detail::as_clamp(detail::as_axis_cdf(s_.ax, q.x, q.a), lit<T>(0), top),
-               detail::as_clamp(detail::as_axis_cdf(s_.ay, q.y, q.b), lit<T>(0), top)};
+        r.u = {clamp(detail::as_axis_cdf(s_.ax, q.x, q.a), lit<T>(0), top),
+               clamp(detail::as_axis_cdf(s_.ay, q.y, q.b), lit<T>(0), top)};
         r.valid = q.in;
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
@@ -529,7 +529,7 @@ public:
         locate(h, wi, x, y, a, b, i, j, cx, cy);
         const T t = h.t;  // (t^2 / (Lx Ly N)) (t / h): dimensionless factors, in range for any scale
         const T pdf = t * t / ((cx.w * ntx_) * (cy.w * nty_)) * (t * s_.inv_h);
-        return detail::as_sel<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+        return select<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
@@ -552,8 +552,8 @@ private:
     static void split(const T& u, const T& n, T& cell, T& frac) {
         using std::floor;
         const T t = u * n;
-        cell = detail::as_clamp(floor(t), lit<T>(0), n - lit<T>(1));
-        frac = detail::as_clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
+        cell = clamp(floor(t), lit<T>(0), n - lit<T>(1));
+        frac = clamp(t - cell, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
     }
 
     /// One dimension of a cell: lower edge (foot- and corner-relative) and width.
@@ -572,7 +572,7 @@ private:
     /// Position of (x, a) within the cell, in [0, 1], from the same coordinate as the width.
     static T in_cell(const detail::as_axis<T>& A, const cell& k, const T& x, const T& a) {
         const mask_t<T> by_x = abs(x) < A.len;
-        return detail::as_sel<T>(by_x, x - k.x, a - k.a) / k.w;
+        return select<T>(by_x, x - k.x, a - k.a) / k.w;
     }
 
     light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
@@ -585,10 +585,10 @@ private:
     /// The point at jitter xi in the cell; pdf = d^3 / (h Lx Ly N) = (d^2 k) (d / h) with
     /// k = 1 / (Lx Ly N): dimensionless factors (d^3 alone overflows float ~1e13 away).
     light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
-        const T x = detail::as_clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1),
-                y = detail::as_clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
-        const T a = detail::as_clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len),
-                b = detail::as_clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
+        const T x = clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1),
+                y = clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
+        const T a = clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len),
+                b = clamp(cy.a + xi.y * cy.w, lit<T>(0), s_.ay.len);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T d = r.distance;
@@ -602,8 +602,8 @@ private:
     void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& a, T& b, T& i, T& j, cell& cx,
                 cell& cy) const {
         s_.hit_xy(h, wi, x, y);
-        a = detail::as_clamp(h.a, lit<T>(0), s_.ax.len);
-        b = detail::as_clamp(h.b, lit<T>(0), s_.ay.len);
+        a = clamp(h.a, lit<T>(0), s_.ax.len);
+        b = clamp(h.b, lit<T>(0), s_.ay.len);
         locate(x, y, a, b, i, j, cx, cy);
     }
     /// The cell of the point (x, y) foot-relative, (a, b) corner-relative, and the cell's edges.
@@ -621,10 +621,10 @@ private:
         cell cx, cy;
         locate(q.x, q.y, q.a, q.b, i, j, cx, cy);
         const T top = lit<T>(one_minus_epsilon<T>());
-        const T fx = detail::as_clamp(in_cell(s_.ax, cx, q.x, q.a), lit<T>(0), top);
-        const T fy = detail::as_clamp(in_cell(s_.ay, cy, q.y, q.b), lit<T>(0), top);
+        const T fx = clamp(in_cell(s_.ax, cx, q.x, q.a), lit<T>(0), top);
+        const T fy = clamp(in_cell(s_.ay, cy, q.y, q.b), lit<T>(0), top);
         light_inverse<T> r;
-        r.u = {detail::as_clamp((i + fx) / ntx_, lit<T>(0), top), detail::as_clamp((j + fy) / nty_, lit<T>(0), top)};
+        r.u = {clamp((i + fx) / ntx_, lit<T>(0), top), clamp((j + fy) / nty_, lit<T>(0), top)};
         r.valid = q.in && valid();
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;

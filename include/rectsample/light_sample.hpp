@@ -33,29 +33,25 @@ RECTSAMPLE_INLINE mask_t<T> unit_direction(const vec3<T>& wi) {
     return mask_and<mask_t<T>>(w2 > lit<T>(0.5), w2 < lit<T>(1.5));
 }
 
-/// Zero every field of the invalid lanes so that no NaN or Inf escapes; a sample whose direction
-/// is not a unit vector (a map that broke down) or whose distance is not finite is invalid too.
+/// The one rule for what a sampler may return: a sample is valid where its map says so, every
+/// field is finite, the pdf is positive and wi is about a unit vector (unit_direction: false
+/// only where a map broke down). Every field of an invalid lane is zeroed, so no NaN or Inf
+/// escapes. (x * 0 == 0 exactly when x is finite: one comparison tests all the fields.)
 template <class T>
 RECTSAMPLE_INLINE light_sample<T> sanitize(light_sample<T> s) {
-    const vec3<T> zero{lit<T>(0), lit<T>(0), lit<T>(0)};
-    s.valid = s.valid && isfinite(s.pdf) && s.pdf > lit<T>(0) && all_finite(s.point) && all_finite(s.wi) &&
-              isfinite(s.distance) && unit_direction(s.wi);
+    const T z = lit<T>(0);
+    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z +
+                  s.distance * z;
+    s.valid = s.valid && any == z && s.pdf > z && unit_direction(s.wi);
+    const vec3<T> zero{z, z, z};
     s.point = select(s.valid, s.point, zero);
     s.wi = select(s.valid, s.wi, zero);
-    s.distance = select<T>(s.valid, s.distance, lit<T>(0));
-    s.pdf = select<T>(s.valid, s.pdf, lit<T>(0));
-    s.uv = select(s.valid, s.uv, vec2<T>{lit<T>(0), lit<T>(0)});
+    s.distance = select<T>(s.valid, s.distance, z);
+    s.pdf = select<T>(s.valid, s.pdf, z);
+    s.uv = select(s.valid, s.uv, vec2<T>{z, z});
     return s;
 }
 
-/// Where a direction from the foot-relative frame meets the light's plane.
-template <class T>
-struct plane_hit {
-    T a, b;           ///< rectangle coordinates of the hit, relative to the corner
-    T t;              ///< distance along the direction
-    T cos_light;      ///< cosine at the light, > 0 when the direction approaches the emitting side
-    mask_t<T> inside; ///< hit within the rectangle, from the front, setup valid
-};
 }  // namespace detail
 
 }  // namespace rectsample

@@ -187,42 +187,4 @@ rect<U> rect_cast(const rect<T>& r) {
     return o;
 }
 
-// ---------------------------------------------------------------------------
-/// The shading point seen in the light's frame: what every sampler's setup starts from.
-/// Computed in the wide type (double when T is float) so that the height above the
-/// plane keeps full relative precision even when the point is at grazing incidence:
-/// this is the main defence against the glancing-angle failures of the peers.
-template <class T>
-struct local_frame {
-    T x0, x1;         ///< horizontal extent of the light relative to the foot of p: [x0, x1] = [-a_p, lx - a_p]
-    T y0, y1;         ///< vertical extent [-b_p, ly - b_p]
-    T h;              ///< height of p above the emitting side (> 0 where valid)
-    vec3<T> nf;       ///< light normal on p's side (n, or -n behind a two-sided light)
-    mask_t<T> valid;  ///< p strictly on an emitting side, inputs finite, rectangle non-degenerate
-};
-
-template <class T>
-RECTSAMPLE_INLINE local_frame<T> make_local_frame(const rect<T>& light, const vec3<T>& p) {
-    using VT = value_traits<T>;
-    using W = wide_t<T>;
-    auto w = [](const vec3<T>& v) { return vec3<W>{VT::widen(v.x), VT::widen(v.y), VT::widen(v.z)}; };
-    const vec3<W> d = w(p) - w(light.s);
-    const W a = dot(d, w(light.ux)), b = dot(d, w(light.uy)), hw = dot(d, w(light.n));
-    const W lxw = VT::widen(light.lx), lyw = VT::widen(light.ly);
-    local_frame<T> f;
-    f.x0 = VT::narrow(-a);
-    f.x1 = VT::narrow(lxw - a);
-    f.y0 = VT::narrow(-b);
-    f.y1 = VT::narrow(lyw - b);
-    const T hs = VT::narrow(hw);
-    const mask_t<T> behind = hs < lit<T>(0);
-    const mask_t<T> flip = behind && mask_t<T>(light.two_sided);
-    f.h = select<T>(flip, -hs, hs);
-    f.nf = select<T>(flip, -light.n, light.n);
-    const T smallest = lit<T>(std::numeric_limits<scalar_t<T>>::min());
-    f.valid = f.h > smallest && light.lx > lit<T>(0) && light.ly > lit<T>(0) && isfinite(f.x0) && isfinite(f.x1) &&
-              isfinite(f.y0) && isfinite(f.y1) && isfinite(f.h);
-    return f;
-}
-
 }  // namespace rectsample

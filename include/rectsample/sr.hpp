@@ -22,7 +22,7 @@
 
 #include "area.hpp"
 #include "detail/blend.hpp"
-#include "detail/fast_trig.hpp"
+#include "detail/trig.hpp"
 #include "detail/pack4.hpp"
 #include "detail/pack8.hpp"
 #include "detail/pack_twin.hpp"
@@ -34,20 +34,16 @@
 
 namespace rectsample {
 
-/// Thresholds of the memo's two fixes (values in the light's own geometry; see docs/methods/sr.md).
+/// Thresholds of the memo's two fixes, in the light's own geometry (docs/methods/sr.md).
 struct sr_params {
-    bool fixes = true;          ///< false: "sr-nofix", the textbook Urena map with neither fix (memo's "Mdist 4")
     double small_angle = 1e-9;  ///< sec. 3.3: Omega below this -> first component is the identity (x uniform)
     double taylor = 2e-3;       ///< sec. 3.4: half-diagonal / distance below this -> area sampling, pdf d^2/(cos th' A)
 
-    /// Thresholds measured for the precision S (float, double, long double).
+    /// Thresholds for the precision S (float, double, long double): one to two decades inside
+    /// the range where the map agrees with the exact one (docs/methods/sr.md).
     template <class S>
     static sr_params defaults() {
         sr_params p;
-        // measured with scratch/thresh.cpp (docs/methods/sr.md): the float map stays within 1e-3
-        // of the exact one down to Omega = 1e-10 and to half-diagonal/distance = 1e-3; the double
-        // map showed no error down to Omega = 1e-16 and ratio 1e-8 (thresholds one to two decades
-        // inside the measured safe range)
         if (std::is_same<S, float>::value) {
             p.small_angle = 1e-9;
             p.taylor = 2e-3;
@@ -60,14 +56,6 @@ struct sr_params {
         }
         return p;
     }
-    /// Both fixes off: Urena's textbook map, for showing what the fixes do.
-    static sr_params nofix() {
-        sr_params p;
-        p.fixes = false;
-        p.small_angle = 0;
-        p.taylor = 0;
-        return p;
-    }
 };
 
 namespace detail {
@@ -78,13 +66,13 @@ template <class S> constexpr long double sqrt_min_normal() {
     return r;
 }
 static_assert(sqrt_min_normal<float>() == 0x1p-63L && sqrt_min_normal<double>() == 0x1p-511L, "sqrt(min normal)");
-template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
+template <class T> RECTSAMPLE_INLINE sin_cos<T> sc_add(const sin_cos<T>& a, const sin_cos<T>& b) {
     return {a.s * b.c + a.c * b.s, a.c * b.c - a.s * b.s};
 }
-template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
+template <class T> RECTSAMPLE_INLINE sin_cos<T> sc_sub(const sin_cos<T>& a, const sin_cos<T>& b) {
     return {a.s * b.c - a.c * b.s, a.c * b.c + a.s * b.s};
 }
-template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
+template <class T> RECTSAMPLE_INLINE sin_cos<T> sc_select(const mask_t<T>& m, const sin_cos<T>& a, const sin_cos<T>& b) {
     return {select<T>(m, a.s, b.s), select<T>(m, a.c, b.c)};
 }
 /// The exact power-of-two rescaling of a setup whose largest length is m: inverse_power_of_two(m)
@@ -94,7 +82,7 @@ template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> sc_select(const mask_t<T>& m,
 template <class T> struct scale_factor {
     T k, inv;  ///< the factor and 1 / k
 };
-template <class T> RECTSAMPLE_SR_INLINE scale_factor<T> rescale_factor(const T& m) {
+template <class T> RECTSAMPLE_INLINE scale_factor<T> rescale_factor(const T& m) {
     const mask_t<T> rescale = mask_or<mask_t<T>>(!(m >= lit<T>(0x1p-8)), m > lit<T>(0x1p8));
     scale_factor<T> f{lit<T>(1), lit<T>(1)};
     if (any_of<T>(rescale)) {
@@ -102,24 +90,6 @@ template <class T> RECTSAMPLE_SR_INLINE scale_factor<T> rescale_factor(const T& 
         f.inv = lit<T>(1) / f.k;
     }
     return f;
-}
-
-/// detail::sanitize (light_sample.hpp) inline: invalid lanes (or any non-finite field) get
-/// valid = false and zeros. x * 0 == 0 exactly when x is finite, so one comparison tests all.
-/// (sample() makes wi a unit vector itself; the textbook map also asks unit_direction.)
-template <class T>
-RECTSAMPLE_SR_INLINE light_sample<T> finish(light_sample<T> s, const mask_t<T>& unit_direction = mask_t<T>(true)) {
-    const T z = lit<T>(0);
-    const T any = s.pdf * z + s.point.x * z + s.point.y * z + s.point.z * z + s.wi.x * z + s.wi.y * z + s.wi.z * z +
-                  s.distance * z;
-    s.valid = s.valid && any == z && s.pdf > z && unit_direction;
-    const vec3<T> zero{z, z, z};
-    s.point = select(s.valid, s.point, zero);
-    s.wi = select(s.valid, s.wi, zero);
-    s.distance = select<T>(s.valid, s.distance, z);
-    s.pdf = select<T>(s.valid, s.pdf, z);
-    s.uv = select(s.valid, s.uv, vec2<T>{z, z});
-    return s;
 }
 
 struct broadcast_tag {};
@@ -136,7 +106,7 @@ template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T
 /// measured: 0.8% off in float 6e-7 beside the edge at height 1.2e-7): of the two, the one that
 /// keeps more of its terms (tests/test_sr.cpp, 1.9e6 random float configurations: the strip's
 /// half angle within 2.3e-7 rad, against 1.99 rad with the second form alone). One division for both.
-template <class T> RECTSAMPLE_SR_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
+template <class T> RECTSAMPLE_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
                               const T& bb, const T& y0y1) {
     const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
     const mask_t<T> dpos = d >= lit<T>(0);
@@ -158,7 +128,7 @@ struct elevation {
     T P0, Q1, DR;  ///< (1 + h0) r0 r1, (1 - h1) r0 r1, (h1 - h0) r0 r1
     T r0, r1;
 };
-template <class T> RECTSAMPLE_SR_INLINE elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
+template <class T> RECTSAMPLE_INLINE elevation<T> make_elevation(const T& Ds, const T& y0, const T& y1, const T& ly) {
     elevation<T> e;
     e.r0 = root(Ds + y0 * y0);
     e.r1 = root(Ds + y1 * y1);
@@ -218,7 +188,7 @@ RECTSAMPLE_COLD void regroup_near_edges(T xa, T xb, T y0, T y1, T h2, T ra0, T r
 /// Solid angle of the rectangle [xa, xb] x [y0, y1] at height h with corner distances
 /// r_a0, r_a1, r_b0, r_b1: merged Van Oosterom-Strackee, (sin, cos) of Omega/2 up to a common
 /// positive factor (accurate while Omega/2 <= pi/2; the angle itself is accurate up to 2 pi).
-template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
+template <class T> RECTSAMPLE_INLINE sin_cos<T> rect_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h2,
                                               const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
     const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
     const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
@@ -241,6 +211,45 @@ template <class T> RECTSAMPLE_SR_INLINE sin_cos<T> rect_half_angle(const T& xa, 
         regroup_near_edges(xa, xb, y0, y1, h2, ra0, ra1, rb0, rb1, my, mx, D1, D2);
     return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
 }
+/// SR's inside test of pdf() and invert(): the hit is on the light up to the rounding of the hit
+/// itself (tol_x, tol_y, plus the error of wi, ~eps, amplified by 1/cos(theta') = t/h at
+/// glancing directions), so that directions sampled on the boundary count as inside.
+template <class T>
+RECTSAMPLE_INLINE mask_t<T> sr_inside(const rect_view<T>& v, const mask_t<T>& valid, const T& tol_x, const T& tol_y,
+                                       const plane_hit<T>& hit) {
+    // tolerance tol + 8 eps |coordinate| t / h, compared after multiplying through by h > 0
+    // (valid implies h > 0; invalid lanes compare garbage and are masked)
+    const T h = v.f.h;
+    const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t;
+    const T tx = tol_x * h + amp * abs(hit.a + v.f.x0), ty = tol_y * h + amp * abs(hit.b + v.f.y0);
+    const T ah = hit.a * h, bh = hit.b * h;
+    using M = mask_t<T>;
+    const M front = mask_and<M>(mask_and<M>(valid, hit.cos_light > lit<T>(0)), isfinite(hit.t));
+    const M in_x = mask_and<M>(ah >= -tx, ah <= v.lx * h + tx), in_y = mask_and<M>(bh >= -ty, bh <= v.ly * h + ty);
+    return mask_and<M>(front, mask_and<M>(in_x, in_y));
+}
+
+/// sr_inside(hit) for the hit of wi, without the ray/plane division t = h / cos theta': both
+/// sides of each comparison multiplied by cos^2 > 0 (c t = h, c |x| = h |wi.ux|), so the
+/// same test and the same tolerance (pdf() needs only this mask, not the hit).
+template <class T>
+RECTSAMPLE_INLINE mask_t<T> sr_inside_direction(const rect_view<T>& v, const mask_t<T>& valid, const T& tol_x,
+                                                 const T& tol_y, const vec3<T>& wi) {
+    const T c = -dot(wi, v.f.nf), h = v.f.h;  // cos theta' at the light; front side: c > 0
+    const T px = dot(wi, v.ux), py = dot(wi, v.uy);
+    const T hx = h * px, hy = h * py;  // x c and y c for the hit (x, y)
+    const T hc = h * c, hc2 = hc * c;
+    const T e8h = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * h;
+    const T ax = hc * (hx - v.f.x0 * c), by = hc * (hy - v.f.y0 * c);  // a h c^2, b h c^2
+    const T tx = tol_x * hc2 + e8h * abs(hx), ty = tol_y * hc2 + e8h * abs(hy);
+    using M = mask_t<T>;
+    // (sr_inside also asks for a finite t = h / c: here h <= c max, without dividing)
+    const T big = lit<T>(std::numeric_limits<scalar_t<T>>::max());
+    const M front = mask_and<M>(mask_and<M>(valid, c > lit<T>(0)), mask_and<M>(isfinite(c), h <= c * big));
+    const M in_x = mask_and<M>(ax >= -tx, ax <= v.lx * hc2 + tx), in_y = mask_and<M>(by >= -ty, by <= v.ly * hc2 + ty);
+    return mask_and<M>(front, mask_and<M>(in_x, in_y));
+}
+
 }  // namespace detail
 
 template <class T>
@@ -250,20 +259,20 @@ public:
     using mask = mask_t<T>;
 
     /// Per-shading-point setup: frame, corner distances, Omega and the half angles e0/2, e1/2, B.
-    RECTSAMPLE_SR_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
+    RECTSAMPLE_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
         : sr_sampler(light, p, prm, true) {}
 
     /// pdf by direction with only the part of the setup it needs (frame, Omega, regimes): what a
     /// renderer's MIS weight calls for a BSDF-sampled direction. Equal to sr_sampler(light, p, prm).pdf(wi).
-    RECTSAMPLE_SR_INLINE static T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>& wi,
+    RECTSAMPLE_INLINE static T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>& wi,
                                       const sr_params& prm = sr_params::defaults<scalar_t<T>>()) {
         return sr_sampler(light, p, prm, false).pdf(wi);
     }
 
 private:
     /// The setup; with map = false, only what pdf() reads (the sampling constants are left zero).
-    RECTSAMPLE_SR_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm, bool map)
-        : v_(light, p), fixes_(prm.fixes) {
+    RECTSAMPLE_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm, bool map)
+        : v_(light, p) {
         const T zero = lit<T>(0), one = lit<T>(1);
         valid_ = v_.f.valid;
         // Invalid lanes (bad input) compute garbage, possibly NaN, that never leaves: every result
@@ -271,11 +280,6 @@ private:
         const T hf = v_.f.h, xa = v_.f.x0, xb = v_.f.x1, ya = v_.f.y0, yb = v_.f.y1;
         lxo_ = v_.lx;
         lyo_ = v_.ly;
-        if (!fixes_) {
-            h_ = hf; x0_ = xa; x1_ = xb; lx_ = lxo_; ly_ = lyo_;
-            textbook_setup();
-            return;
-        }
         // work in units of the setup's largest length (the map is scale-invariant): no overflow
         // of the VOS products (degree 6) for huge or far lights, in float. The length is
         // max(|p - s|_inf, lx, ly), within a factor 3 of the frame's extents, taken from the
@@ -358,7 +362,7 @@ private:
     }
 
     /// The sampling constants: beta_j, B, e0/2, e1/2, Omega/2 (normalisations sharing two divisions).
-    RECTSAMPLE_SR_INLINE void map_setup(const detail::sin_cos<T>& vos_raw) {
+    RECTSAMPLE_INLINE void map_setup(const detail::sin_cos<T>& vos_raw) {
         const T zero = lit<T>(0), one = lit<T>(1);
         const T x0 = x0_, x1 = x1_, y0 = y0_, y1 = y1_, h = h_, h2 = h2_;
         const T D0s = x0 * x0 + h2, D1s = x1 * x1 + h2;
@@ -396,7 +400,7 @@ public:
     /// The same setup in every lane of a packet type T, from a scalar sampler (batch sampling).
     template <class U>
     sr_sampler(const sr_sampler<U>& o, detail::broadcast_tag)
-        : v_(bcast_view(o.v_)), fixes_(o.fixes_) {
+        : v_(bcast_view(o.v_)) {
         using detail::bcast;
         valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
         taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
@@ -407,17 +411,15 @@ public:
         ilx_ = bcast<T>(o.ilx_), ily_ = bcast<T>(o.ily_);
         beta_ = detail::bcast_sc<T>(o.beta_), e0_ = detail::bcast_sc<T>(o.e0_);
         e1_ = detail::bcast_sc<T>(o.e1_), half_ = detail::bcast_sc<T>(o.half_);
-        omega_ = bcast<T>(o.omega_), inv_omega_ = bcast<T>(o.inv_omega_), inv_area_ = bcast<T>(o.inv_area_);
+        omega_ = bcast<T>(o.omega_), inv_omega_ = bcast<T>(o.inv_omega_);
         k_ = bcast<T>(o.k_), ik_ = bcast<T>(o.ik_), lxo_ = bcast<T>(o.lxo_), lyo_ = bcast<T>(o.lyo_);
         y0o_ = bcast<T>(o.y0o_), tol_x_ = bcast<T>(o.tol_x_), tol_y_ = bcast<T>(o.tol_y_);
-        textbook_S_ = bcast<T>(o.textbook_S_), tb_k_ = bcast<T>(o.tb_k_), tb_b0_ = bcast<T>(o.tb_b0_);
-        tb_b1_ = bcast<T>(o.tb_b1_), tb_n0_ = broadcast<T>(o.tb_n0_), tb_n2_ = broadcast<T>(o.tb_n2_);
     }
 
     mask valid() const { return valid_; }
     /// The light seen from p (frame shared with the other samplers; used by sr_cosine.hpp).
     const detail::rect_view<T>& view() const { return v_; }
-    T solid_angle() const { return select<T>(valid_, fixes_ ? omega_ : textbook_S_, lit<T>(0)); }
+    T solid_angle() const { return select<T>(valid_, omega_, lit<T>(0)); }
     /// Which regime each lane is in (for tests and the stress tool): sec. 3.4 fallback, sec. 3.3 fix.
     mask taylor_regime() const { return taylor_; }
     mask identity_regime() const { return ident_; }
@@ -425,7 +427,6 @@ public:
     /// Urena et al. 2013 (first component, eqs. 6-8 as cited by the memo, in half-angle form), or the
     /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.
     light_sample<T> sample(const vec2<T>& u) const {
-        if (!fixes_) return textbook_sample(u);
         const T one = lit<T>(1), zero = lit<T>(0), top = lit<T>(one_minus_epsilon<T>());
         const vec2<T> uc{clamp(u.x, zero, top), clamp(u.y, zero, top)};
         return sample_with_complement(uc, vec2<T>{one - uc.x, one - uc.y});
@@ -433,15 +434,13 @@ public:
 
     /// sample(u), with 1 - u given by the caller (computed in higher precision where u itself was
     /// rounded, e.g. by a warp in front of this map, sr_cosine.hpp): near u = 1 the map is steep.
-    RECTSAMPLE_SR_INLINE light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
-        if (!fixes_) return textbook_sample(u);
+    RECTSAMPLE_INLINE light_sample<T> sample_with_complement(const vec2<T>& u, const vec2<T>& cu) const {
         return fixed_sample(u, cu);
     }
 
 private:
-    /// The map with the memo's fixes (sample_with_complement when fixes_ is set): no call that
-    /// takes this sampler's address, so that a packet copy (sample_packets) can live in registers.
-    RECTSAMPLE_SR_INLINE light_sample<T> fixed_sample(const vec2<T>& u, const vec2<T>& cu) const {
+    /// The map (sample_with_complement): no call that takes this sampler's address, so that a packet copy (sample_packets) can live in registers.
+    RECTSAMPLE_INLINE light_sample<T> fixed_sample(const vec2<T>& u, const vec2<T>& cu) const {
         const T one = lit<T>(1), zero = lit<T>(0);
         const T top = lit<T>(one_minus_epsilon<T>());
         const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
@@ -505,7 +504,7 @@ private:
         r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
         r.uv = {vmin(a * ilx_, one), vmin(b * ily_, one)};
         r.valid = valid_;
-        return detail::finish(r);
+        return detail::sanitize(r);
     }
 
 public:
@@ -519,24 +518,21 @@ public:
     void sample_batch(const vec2<T>* u, const vec2<T>* cu, light_sample<T>* out, std::size_t n) const {
         std::size_t i = 0;
         if constexpr (std::is_same<T, float>::value) {
-            if (fixes_) {
 #ifdef RECTSAMPLE_HAS_PACK8
-                if (n >= 16) i = sample_packets<detail::twin<detail::f8>>(u, cu, out, n, i);
-                if (n - i >= 8) i = sample_packets<detail::f8>(u, cu, out, n, i);
+            if (n >= 16) i = sample_packets<detail::twin<detail::f8>>(u, cu, out, n, i);
+            if (n - i >= 8) i = sample_packets<detail::f8>(u, cu, out, n, i);
 #endif
 #ifdef RECTSAMPLE_HAS_PACK4
-                if (n - i >= 8) i = sample_packets<detail::twin<detail::f4>>(u, cu, out, n, i);
-                if (n - i >= 4) i = sample_packets<detail::f4>(u, cu, out, n, i);
+            if (n - i >= 8) i = sample_packets<detail::twin<detail::f4>>(u, cu, out, n, i);
+            if (n - i >= 4) i = sample_packets<detail::f4>(u, cu, out, n, i);
 #endif
-            }
         }
         for (; i < n; ++i) out[i] = cu ? sample_with_complement(u[i], cu[i]) : sample(u[i]);
     }
 
     /// Density of wi w.r.t. solid angle: 1/Omega inside, the fallback's density in its regime, 0 outside.
-    RECTSAMPLE_SR_INLINE T pdf(const vec3<T>& wi) const {
+    RECTSAMPLE_INLINE T pdf(const vec3<T>& wi) const {
         const mask_t<T> in = inside_direction(wi);
-        if (!fixes_) return select<T>(in, lit<T>(1) / textbook_S_, lit<T>(0));
         using M = mask_t<T>;
         T pdf = inv_omega_;  // finite and positive in every lane inside and not in a fallback regime
         M ok = in;
@@ -581,57 +577,53 @@ private:
         light_inverse<T> r;
         r.valid = valid;
         const T zero = lit<T>(0), one = lit<T>(1), top = lit<T>(one_minus_epsilon<T>());
-        if (!fixes_) {
-            r.u = textbook_invert(clamp(ha, zero, lx_), clamp(hb, zero, ly_));
-        } else {
-            const T a = clamp(ha * k_, zero, lx_), b = clamp(hb * k_, zero, ly_);
-            const T x = clamp(fx * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
-            const T Ds = x * x + h2_;
-            const T yo = clamp(fy * k_, y0o_, y0o_ + ly_);
-            // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
-            T u1 = a / lx_;
-            const mask_t<T> sr = r.valid && !taylor_ && !ident_;
-            const T rx0 = detail::root(Ds + y0_ * y0_), rx1 = detail::root(Ds + y1_ * y1_);
-            if (any_of<T>(sr)) {
-                // in the wide type: near the foot at grazing heights the strip's dot products
-                // (x0 x + y0^2 + h^2) would lose x in float, and du/dx ~ 1/h there
-                using VT = value_traits<T>;
-                using W = wide_t<T>;
-                const auto wd = [](const T& v) { return VT::widen(v); };
-                const W xw = wd(x), x0w = wd(x0_), x1w = wd(x1_), y0w = wd(y0_), y1w = wd(y1_), hw = wd(h_);
-                const W h2w = hw * hw, Dsw = xw * xw + h2w;
-                const W rx0w = sqrt(Dsw + y0w * y0w), rx1w = sqrt(Dsw + y1w * y1w);
-                const W lyw = wd(ly_), alw = xw - x0w, arw = x1w - xw;
-                // the corner distances again in the wide type: the strip's VOS terms cancel where the
-                // light's y range straddles the foot (y0 y1 < 0), and a float distance (1 ulp of
-                // 6e3 for a 1e4 light seen from 1) left u off by 5e-3 there
-                const W D0w = x0w * x0w + h2w, D1w = x1w * x1w + h2w;
-                const W r00w = sqrt(D0w + y0w * y0w), r01w = sqrt(D0w + y1w * y1w);
-                const W r10w = sqrt(D1w + y0w * y0w), r11w = sqrt(D1w + y1w * y1w);
-                const detail::sin_cos<W> L = detail::rect_half_angle(x0w, xw, y0w, y1w, h2w, r00w, r01w, rx0w, rx1w,
-                                                                     hw * alw * lyw);
-                const detail::sin_cos<W> R = detail::rect_half_angle(xw, x1w, y0w, y1w, h2w, rx0w, rx1w, r10w, r11w,
-                                                                     hw * arw * lyw);
-                const auto left = alw <= arw;
-                using WT = value_traits<W>;
-                const W w = W(scalar_t<W>(2)) * detail::atan2_upper(abs(WT::select(left, L.s, R.s)), WT::select(left, L.c, R.c));
-                const T wn = VT::narrow(w) * inv_omega_;
-                const mask_t<T> leftn = a <= lx_ - a;
-                u1 = select<T>(sr, select<T>(leftn, wn, one - wn), u1);
-            }
-            // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
-            const T y = select<T>(flip_, -yo, yo);
-            const T bm = select<T>(flip_, ly_ - b, b);  // y - y0 in the mirrored frame
-            const T ry = detail::root(Ds + y * y);
-            const T lo = detail::elevation_diff(y, ry, y0_, rx0, bm, Ds);
-            const T hi = detail::elevation_diff(y1_, rx1, y, ry, ly_ - bm, Ds);
-            const T lo_o = select<T>(flip_, hi, lo), hi_o = select<T>(flip_, lo, hi);
-            const T tot = lo_o + hi_o;
-            const T itot = one / select<T>(tot > zero, tot, one);
-            T u2 = select<T>(lo_o <= hi_o, lo_o * itot, one - hi_o * itot);
-            u2 = select<T>(taylor_, b / ly_, u2);
-            r.u = {u1, u2};
+        const T a = clamp(ha * k_, zero, lx_), b = clamp(hb * k_, zero, ly_);
+        const T x = clamp(fx * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
+        const T Ds = x * x + h2_;
+        const T yo = clamp(fy * k_, y0o_, y0o_ + ly_);
+        // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
+        T u1 = a / lx_;
+        const mask_t<T> sr = r.valid && !taylor_ && !ident_;
+        const T rx0 = detail::root(Ds + y0_ * y0_), rx1 = detail::root(Ds + y1_ * y1_);
+        if (any_of<T>(sr)) {
+            // in the wide type: near the foot at grazing heights the strip's dot products
+            // (x0 x + y0^2 + h^2) would lose x in float, and du/dx ~ 1/h there
+            using VT = value_traits<T>;
+            using W = wide_t<T>;
+            const auto wd = [](const T& v) { return VT::widen(v); };
+            const W xw = wd(x), x0w = wd(x0_), x1w = wd(x1_), y0w = wd(y0_), y1w = wd(y1_), hw = wd(h_);
+            const W h2w = hw * hw, Dsw = xw * xw + h2w;
+            const W rx0w = sqrt(Dsw + y0w * y0w), rx1w = sqrt(Dsw + y1w * y1w);
+            const W lyw = wd(ly_), alw = xw - x0w, arw = x1w - xw;
+            // the corner distances again in the wide type: the strip's VOS terms cancel where the
+            // light's y range straddles the foot (y0 y1 < 0), and a float distance (1 ulp of
+            // 6e3 for a 1e4 light seen from 1) left u off by 5e-3 there
+            const W D0w = x0w * x0w + h2w, D1w = x1w * x1w + h2w;
+            const W r00w = sqrt(D0w + y0w * y0w), r01w = sqrt(D0w + y1w * y1w);
+            const W r10w = sqrt(D1w + y0w * y0w), r11w = sqrt(D1w + y1w * y1w);
+            const detail::sin_cos<W> L = detail::rect_half_angle(x0w, xw, y0w, y1w, h2w, r00w, r01w, rx0w, rx1w,
+                                                                 hw * alw * lyw);
+            const detail::sin_cos<W> R = detail::rect_half_angle(xw, x1w, y0w, y1w, h2w, rx0w, rx1w, r10w, r11w,
+                                                                 hw * arw * lyw);
+            const auto left = alw <= arw;
+            using WT = value_traits<W>;
+            const W w = W(scalar_t<W>(2)) * detail::atan2_upper(abs(WT::select(left, L.s, R.s)), WT::select(left, L.c, R.c));
+            const T wn = VT::narrow(w) * inv_omega_;
+            const mask_t<T> leftn = a <= lx_ - a;
+            u1 = select<T>(sr, select<T>(leftn, wn, one - wn), u1);
         }
+        // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
+        const T y = select<T>(flip_, -yo, yo);
+        const T bm = select<T>(flip_, ly_ - b, b);  // y - y0 in the mirrored frame
+        const T ry = detail::root(Ds + y * y);
+        const T lo = detail::elevation_diff(y, ry, y0_, rx0, bm, Ds);
+        const T hi = detail::elevation_diff(y1_, rx1, y, ry, ly_ - bm, Ds);
+        const T lo_o = select<T>(flip_, hi, lo), hi_o = select<T>(flip_, lo, hi);
+        const T tot = lo_o + hi_o;
+        const T itot = one / select<T>(tot > zero, tot, one);
+        T u2 = select<T>(lo_o <= hi_o, lo_o * itot, one - hi_o * itot);
+        u2 = select<T>(taylor_, b / ly_, u2);
+        r.u = {u1, u2};
         r.u = {clamp(r.u.x, zero, top), clamp(r.u.y, zero, top)};
         r.u = select(r.valid, r.u, vec2<T>{zero, zero});
         return r;
@@ -656,18 +648,11 @@ private:
             uu = {clamp(uu.x, z, top), clamp(uu.y, z, top)};
             if (cu) detail::load_pairs(&cu[i].x, cc.x, cc.y);
             else cc = {f1 - uu.x, f1 - uu.y};
-            const light_sample<P> r = w.fixed_sample(uu, cc);  // (fixes_ is set: sample_batch checks)
+            const light_sample<P> r = w.fixed_sample(uu, cc);
             const P f[10] = {r.point.x, r.point.y, r.point.z, r.wi.x, r.wi.y, r.wi.z, r.distance, r.pdf, r.uv.x, r.uv.y};
             detail::store_records(reinterpret_cast<float*>(out + i), f, r.valid);
         }
         return i;
-    }
-    /// The frame built in a local and copied: the out-of-line make_local_frame then never sees
-    /// this object's address, so the compiler may drop setup work a caller does not use (e.g.
-    /// the sampling constants when only pdf() is called).
-    static detail::rect_view<T> detached_view(const rect<T>& light, const vec3<T>& p) {
-        const detail::rect_view<T> v(light, p);
-        return detail::rect_view<T>(v);
     }
     template <class U> static detail::rect_view<T> bcast_view(const detail::rect_view<U>& v) {
         using detail::bcast;
@@ -677,44 +662,16 @@ private:
         return detail::rect_view<T>(broadcast<T>(v.s), broadcast<T>(v.ux), broadcast<T>(v.uy), broadcast<T>(v.p), f,
                                     bcast<T>(v.lx), bcast<T>(v.ly));
     }
-    /// The hit is on the light up to the rounding of the hit itself, so that directions sampled on
-    /// the boundary count as inside: wi carries an absolute error ~eps, which the ray/plane hit
-    /// amplifies by 1/cos(theta') = t/h (glancing directions).
-    RECTSAMPLE_SR_INLINE mask_t<T> inside(const detail::plane_hit<T>& hit) const {
-        // tolerance tol + 8 eps |coordinate| t / h, compared after multiplying through by h > 0
-        // (valid_ implies h > 0; invalid lanes compare garbage and are masked)
-        const T h = v_.f.h;
-        const T amp = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * hit.t;
-        const T tx = tol_x_ * h + amp * abs(hit.a + v_.f.x0), ty = tol_y_ * h + amp * abs(hit.b + v_.f.y0);
-        const T ah = hit.a * h, bh = hit.b * h;
-        using M = mask_t<T>;
-        const M front = mask_and<M>(mask_and<M>(valid_, hit.cos_light > lit<T>(0)), isfinite(hit.t));
-        const M in_x = mask_and<M>(ah >= -tx, ah <= lxo_ * h + tx), in_y = mask_and<M>(bh >= -ty, bh <= lyo_ * h + ty);
-        return mask_and<M>(front, mask_and<M>(in_x, in_y));
+    RECTSAMPLE_INLINE mask_t<T> inside(const detail::plane_hit<T>& hit) const {
+        return detail::sr_inside(v_, valid_, tol_x_, tol_y_, hit);
     }
-
-    /// inside(hit) for the hit of wi, without the ray/plane division t = h / cos theta': both
-    /// sides of each comparison multiplied by cos^2 > 0 (c t = h, c |x| = h |wi.ux|), so the
-    /// same test and the same tolerance (pdf() needs only this mask, not the hit).
-    RECTSAMPLE_SR_INLINE mask_t<T> inside_direction(const vec3<T>& wi) const {
-        const T c = -dot(wi, v_.f.nf), h = v_.f.h;  // cos theta' at the light; front side: c > 0
-        const T px = dot(wi, v_.ux), py = dot(wi, v_.uy);
-        const T hx = h * px, hy = h * py;  // x c and y c for the hit (x, y)
-        const T hc = h * c, hc2 = hc * c;
-        const T e8h = lit<T>(8 * std::numeric_limits<scalar_t<T>>::epsilon()) * h;
-        const T ax = hc * (hx - v_.f.x0 * c), by = hc * (hy - v_.f.y0 * c);  // a h c^2, b h c^2
-        const T tx = tol_x_ * hc2 + e8h * abs(hx), ty = tol_y_ * hc2 + e8h * abs(hy);
-        using M = mask_t<T>;
-        // (inside(hit) also asks for a finite t = h / c: here h <= c max, without dividing)
-        const T big = lit<T>(std::numeric_limits<scalar_t<T>>::max());
-        const M front = mask_and<M>(mask_and<M>(valid_, c > lit<T>(0)), mask_and<M>(isfinite(c), h <= c * big));
-        const M in_x = mask_and<M>(ax >= -tx, ax <= lxo_ * hc2 + tx), in_y = mask_and<M>(by >= -ty, by <= lyo_ * hc2 + ty);
-        return mask_and<M>(front, mask_and<M>(in_x, in_y));
+    RECTSAMPLE_INLINE mask_t<T> inside_direction(const vec3<T>& wi) const {
+        return detail::sr_inside_direction(v_, valid_, tol_x_, tol_y_, wi);
     }
 
     /// x(u) = X / W: the abscissa where the strip [x0, x] subtends u Omega (half-angle form of
     /// Urena eqs. 6-8, file comment), returned as {X, W} in a sin_cos pair.
-    RECTSAMPLE_SR_INLINE detail::sin_cos<T> first_component(const T& u1, const T& cu1) const {
+    RECTSAMPLE_INLINE detail::sin_cos<T> first_component(const T& u1, const T& cu1) const {
         using sc = detail::sin_cos<T>;
         const T half = lit<T>(0.5), zero = lit<T>(0);
         const mask_t<T> lo = u1 < half;
@@ -735,76 +692,14 @@ private:
         return {h_ * num, vmax(W, lit<T>(std::numeric_limits<scalar_t<T>>::min()))};  // x = X / W
     }
 
-    // ---- sr-nofix: the textbook map (Urena et al. 2013, Algorithm 1), no fixes ----
-    void textbook_setup() {
-        const T z0 = -h_, y0 = v_.f.y0, y1 = v_.f.y1, x0 = x0_, x1 = x1_;
-        const T z2 = z0 * z0;
-        const vec3<T> n0 = vec3<T>{lit<T>(0), z0, -y0} / sqrt(z2 + y0 * y0);
-        const vec3<T> n1 = vec3<T>{-z0, lit<T>(0), x1} / sqrt(z2 + x1 * x1);
-        const vec3<T> n2 = vec3<T>{lit<T>(0), -z0, y1} / sqrt(z2 + y1 * y1);
-        const vec3<T> n3 = vec3<T>{z0, lit<T>(0), -x0} / sqrt(z2 + x0 * x0);
-        using std::acos;
-        const T g0 = acos(clamp(-dot(n0, n1), lit<T>(-1), lit<T>(1))), g1 = acos(clamp(-dot(n1, n2), lit<T>(-1), lit<T>(1)));
-        const T g2 = acos(clamp(-dot(n2, n3), lit<T>(-1), lit<T>(1))), g3 = acos(clamp(-dot(n3, n0), lit<T>(-1), lit<T>(1)));
-        tb_b0_ = n0.z;
-        tb_b1_ = n2.z;
-        tb_n0_ = n0;
-        tb_n2_ = n2;
-        tb_k_ = lit<T>(2 * 3.14159265358979323846L) - g2 - g3;
-        textbook_S_ = g0 + g1 - tb_k_;
-        taylor_ = mask_t<T>(false);
-        ident_ = mask_t<T>(false);
-        valid_ = valid_ && textbook_S_ > lit<T>(0);
-        inv_area_ = lit<T>(1) / (lx_ * ly_);
-    }
-    light_sample<T> textbook_sample(const vec2<T>& u) const {
-        const T z0 = -h_, y0 = v_.f.y0, y1 = v_.f.y1;
-        const T au = u.x * textbook_S_ + tb_k_;
-        const T fu = (cos(au) * tb_b0_ - tb_b1_) / sin(au);
-        T cu = lit<T>(1) / sqrt(fu * fu + tb_b0_ * tb_b0_);
-        cu = select<T>(fu > lit<T>(0), cu, -cu);
-        cu = clamp(cu, lit<T>(-1), lit<T>(1));
-        T xu = -(cu * z0) / sqrt(lit<T>(1) - cu * cu);
-        xu = clamp(xu, x0_, x1_);
-        const T d = sqrt(xu * xu + z0 * z0);
-        const T h0 = y0 / sqrt(d * d + y0 * y0), h1 = y1 / sqrt(d * d + y1 * y1);
-        const T hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
-        const T eps = lit<T>(std::numeric_limits<scalar_t<T>>::epsilon());
-        const T yv = select<T>(hv2 < lit<T>(1) - eps, hv * d / sqrt(lit<T>(1) - hv2), y1);
-        light_sample<T> r;
-        const T a = xu - x0_, b = yv - y0;
-        v_.geometry(a, b, xu, yv, r.point, r.wi, r.distance);
-        r.pdf = lit<T>(1) / textbook_S_;
-        r.uv = {a / lx_, b / ly_};
-        r.valid = valid_;
-        // the textbook map breaks down at extreme scales (wi = 0 and distance = inf for a 6e32
-        // light, libFuzzer): such a sample is invalid, not a valid one with a broken direction
-        return detail::finish(r, detail::unit_direction(r.wi));
-    }
-    vec2<T> textbook_invert(const T& a, const T& b) const {
-        using std::acos;
-        const T z0 = -h_, xu = x0_ + a, yv = v_.f.y0 + b;
-        const vec3<T> m = vec3<T>{-z0, lit<T>(0), xu} / sqrt(z0 * z0 + xu * xu);
-        const T au = acos(clamp(-dot(tb_n0_, m), lit<T>(-1), lit<T>(1))) + acos(clamp(-dot(m, tb_n2_), lit<T>(-1), lit<T>(1)));
-        const T u1 = (au - tb_k_) / textbook_S_;  // au = u S + k: the angles at the moving edge
-        const T d = sqrt(xu * xu + z0 * z0);
-        const T y0 = v_.f.y0, y1 = v_.f.y1;
-        const T h0 = y0 / sqrt(d * d + y0 * y0), h1 = y1 / sqrt(d * d + y1 * y1), hv = yv / sqrt(d * d + yv * yv);
-        return {u1, (hv - h0) / (h1 - h0)};
-    }
-
     detail::rect_view<T> v_;
-    bool fixes_;
     mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
     T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
     T r00_{}, r01_{}, r10_{}, r11_{};
     T a0_{}, c0_{}, a1_{}, c1_{}, ilx_{}, ily_{};
     detail::sin_cos<T> beta_{}, e0_{}, e1_{}, half_{};
-    T omega_{}, inv_omega_{}, inv_area_{};
+    T omega_{}, inv_omega_{};
     T k_{}, ik_{}, lxo_{}, lyo_{}, y0o_{}, tol_x_{}, tol_y_{};
-    // textbook (sr-nofix)
-    T textbook_S_{}, tb_k_{}, tb_b0_{}, tb_b1_{};
-    vec3<T> tb_n0_{}, tb_n2_{};
 };
 
 }  // namespace rectsample

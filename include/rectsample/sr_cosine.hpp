@@ -76,7 +76,7 @@ public:
         light_sample<T> r = sr_.sample_with_complement(w, cw);
         r.pdf = r.pdf * density(w);
         r.valid = r.valid && valid_;
-        return detail::finish(r);
+        return detail::sanitize(r);
     }
 
     /// Many samples for one shading point: the bilinear warps, then SR's batch entry point.
@@ -91,7 +91,7 @@ public:
                 light_sample<T>& r = out[i + k];
                 r.pdf = r.pdf * density(w[k]);
                 r.valid = r.valid && valid_;
-                r = detail::finish(r);
+                r = detail::sanitize(r);
             }
         }
     }

@@ -12,8 +12,8 @@
 #include <type_traits>
 
 // Forced inlining of the per-sample and per-setup paths: GCC's size heuristics otherwise leave
-// some of them out of line depending on what else the translation unit instantiates (measured:
-// 2-3x swings of the same sampler between benchmarks). Define RECTSAMPLE_INLINE to override.
+// some of them out of line depending on what else the translation unit instantiates, and the
+// same sampler's cost then depends on its neighbours. Define RECTSAMPLE_INLINE to override.
 #ifndef RECTSAMPLE_INLINE
 #if defined(__GNUC__) || defined(__clang__)
 #define RECTSAMPLE_INLINE inline __attribute__((always_inline))
@@ -90,10 +90,8 @@ template <class M> M mask_or(const M& a, const M& b) {
 
 template <class T> T vmin(const T& a, const T& b) { return select<T>(b < a, b, a); }
 template <class T> T vmax(const T& a, const T& b) { return select<T>(a < b, b, a); }
-/// Clamp to [lo, hi]; a NaN input becomes lo.
-template <class T> T clamp(const T& x, const T& lo, const T& hi) {
-    return select<T>(x < hi, select<T>(lo < x, x, lo), hi);
-}
+/// Clamp to [lo, hi]; a NaN input becomes lo (as the packets' min(max(x, lo), hi) instructions).
+template <class T> T clamp(const T& x, const T& lo, const T& hi) { return vmin(vmax(lo, x), hi); }
 /// sqrt of max(x, 0): no NaN from rounding below zero.
 template <class T> T safe_sqrt(const T& x) { return sqrt(vmax(x, lit<T>(0))); }
 /// The largest value below one: where [0,1) samples are clamped.

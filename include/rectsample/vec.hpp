@@ -48,6 +48,11 @@ template <class U, class T> vec3<U> vec_cast(const vec3<T>& a) {
     return {static_cast<U>(a.x), static_cast<U>(a.y), static_cast<U>(a.z)};
 }
 template <class T> vec3<T> broadcast(const vec3<scalar_t<T>>& a) { return {T(a.x), T(a.y), T(a.z)}; }
+/// The vector in the setup precision wide_t<T> (double for float lanes), lane by lane.
+template <class T> vec3<wide_t<T>> widen(const vec3<T>& a) {
+    using VT = value_traits<T>;
+    return {VT::widen(a.x), VT::widen(a.y), VT::widen(a.z)};
+}
 
 // ---------------------------------------------------------------------------
 // Adapting user vector types. Specialise `vec3_adapter<V>` with

@@ -91,6 +91,16 @@ target_link_libraries(rectsample_rect PRIVATE ${_rs_lib}
   "${RS_MITSUBA_DIR}/libmitsuba.so" "${RS_DRJIT_DIR}/libdrjit-core.so"
   "${RS_DRJIT_DIR}/libdrjit-extra.so" "${RS_DRJIT_DIR}/libnanothread.so")
 
+# the plugin's method names, from the registry (rectsample/methods.hpp: the entries that run on
+# JIT arrays), for rectsample_mitsuba.py: <build>/methods.txt, one name per line
+add_executable(rectsample_mitsuba_methods src/list_methods.cpp)
+target_link_libraries(rectsample_mitsuba_methods PRIVATE ${_rs_lib})
+set_target_properties(rectsample_mitsuba_methods PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/methods.txt"
+  COMMAND rectsample_mitsuba_methods > "${CMAKE_CURRENT_BINARY_DIR}/methods.txt"
+  DEPENDS rectsample_mitsuba_methods VERBATIM)
+add_custom_target(rectsample_mitsuba_method_list ALL DEPENDS "${CMAKE_CURRENT_BINARY_DIR}/methods.txt")
+
 # --- tests: pytest through the venv's Python, one CTest test per file, label `mitsuba` -----
 # llvm_ad_rgb needs Dr.Jit pointed at LLVM >= 16 (Debian 12: libllvm19; its default LLVM 15 crashes)
 find_file(RECTSAMPLE_LIBLLVM NAMES libLLVM.so.19.1 libLLVM-19.so libLLVM.so.18.1 libLLVM-18.so libLLVM-17.so

@@ -7,7 +7,6 @@ import os
 import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-METHODS = ["sr", "sr-cos", "as-progressive", "area"]
 
 # llvm_ad_rgb needs Dr.Jit pointed at LLVM >= 16 before it first loads LLVM
 _LLVM_CANDIDATES = ["/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so",
@@ -22,6 +21,18 @@ if "DRJIT_LIBLLVM_PATH" not in os.environ:
 import mitsuba as mi  # noqa: E402
 
 PLUGIN_DIR = pathlib.Path(os.environ.get("RECTSAMPLE_MITSUBA_PLUGIN_DIR", ROOT / "build" / "mitsuba"))
+
+
+def _methods():
+    """The plugin's methods: the registry's entries that run on JIT arrays (rectsample/methods.hpp),
+    as the plugin's build lists them in <build>/methods.txt."""
+    f = PLUGIN_DIR / "methods.txt"
+    if not f.is_file():
+        raise RuntimeError(f"{f} is missing: build the plugin first (integrations/mitsuba3/test.sh)")
+    return [line.strip() for line in f.read_text().splitlines() if line.strip()]
+
+
+METHODS = _methods()
 _resolver_done = False
 
 

@@ -7,28 +7,27 @@
 // direction, and the hit is clamped onto the light.
 #pragma once
 
-#include "../area.hpp"
-#include "as_math.hpp"
+#include "../view.hpp"
 
 namespace rectsample {
 namespace detail {
 
 template <class T>
-RECTSAMPLE_AS_INLINE plane_hit<T> as_hit(const rect_view<T>& v, const vec3<T>& wi) {
+RECTSAMPLE_INLINE plane_hit<T> as_hit(const rect_view<T>& v, const vec3<T>& wi) {
     plane_hit<T> h = v.hit(wi);
     const T e = lit<T>(16 * static_cast<long double>(std::numeric_limits<scalar_t<T>>::epsilon()));
     // a float direction fixes the hit to about eps * t / cos theta' = eps * t^2 / h
     using M = mask_t<T>;
-    const M front = as_and<M>(as_and<M>(h.cos_light > lit<T>(0), v.f.valid),
+    const M front = mask_and<M>(mask_and<M>(h.cos_light > lit<T>(0), v.f.valid),
                               h.t < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
     // the test a >= -tol, a <= lx + tol with tol = e (|x0| + |x1| + t / cos), times cos (> 0
     // where it matters): no division, and no overflow of t / cos at grazing incidence
-    const T c = as_sel<T>(front, h.cos_light, lit<T>(0));
+    const T c = select<T>(front, h.cos_light, lit<T>(0));
     const T tx = e * ((abs(v.f.x0) + abs(v.f.x1)) * c + h.t), ty = e * ((abs(v.f.y0) + abs(v.f.y1)) * c + h.t);
-    h.inside = as_and<M>(as_and<M>(front, as_and<M>(h.a * c >= -tx, (h.a - v.lx) * c <= tx)),
-                         as_and<M>(h.b * c >= -ty, (h.b - v.ly) * c <= ty));
-    h.a = as_clamp(h.a, lit<T>(0), v.lx);
-    h.b = as_clamp(h.b, lit<T>(0), v.ly);
+    h.inside = mask_and<M>(mask_and<M>(front, mask_and<M>(h.a * c >= -tx, (h.a - v.lx) * c <= tx)),
+                         mask_and<M>(h.b * c >= -ty, (h.b - v.ly) * c <= ty));
+    h.a = clamp(h.a, lit<T>(0), v.lx);
+    h.b = clamp(h.b, lit<T>(0), v.ly);
     return h;
 }
 

@@ -99,7 +99,7 @@ inline void store_records(float* o, const f4* f, const mask4& valid) {
 }
 
 /// A power of two near 1/m, exactly as the scalar version computes it (exponent bits).
-inline f4 inverse_power_of_two_f4(const f4& m) {
+inline f4 inverse_power_of_two(const f4& m) {
     const __m128i e = _mm_and_si128(_mm_srli_epi32(_mm_castps_si128(m.v), 23), _mm_set1_epi32(0xff));
     const __m128i cap = _mm_set1_epi32(253);
     const __m128i big = _mm_cmpgt_epi32(e, cap);

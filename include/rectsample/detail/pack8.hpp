@@ -94,7 +94,7 @@ inline void store_records(float* o, const f8* f, const mask8& valid) {
 }
 
 /// A power of two near 1/m, exactly as the scalar version computes it (exponent bits).
-inline f8 inverse_power_of_two_f8(const f8& m) {
+inline f8 inverse_power_of_two(const f8& m) {
     const __m256i e = _mm256_and_si256(_mm256_srli_epi32(_mm256_castps_si256(m.v), 23), _mm256_set1_epi32(0xff));
     const __m256i ec = _mm256_min_epi32(e, _mm256_set1_epi32(253));
     return f8(_mm256_castsi256_ps(_mm256_slli_epi32(_mm256_sub_epi32(_mm256_set1_epi32(254), ec), 23)));

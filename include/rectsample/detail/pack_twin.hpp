@@ -83,8 +83,8 @@ void store_records(float* o, const twin<P>* f, const typename twin<P>::mask& val
     store_records(o + 11 * twin<P>::half, b, valid.b);
 }
 
-template <class T> struct is_twin : std::false_type {};
-template <class P> struct is_twin<twin<P>> : std::true_type {};
+/// power_of_two.hpp's inverse_power_of_two, lane by lane (each half by its own packet's overload).
+template <class P> twin<P> inverse_power_of_two(const twin<P>& m) { return {inverse_power_of_two(m.a), inverse_power_of_two(m.b)}; }
 
 }  // namespace detail
 

@@ -6,9 +6,6 @@
 #pragma once
 
 #include "../value.hpp"
-#include "pack4.hpp"
-#include "pack8.hpp"
-#include "pack_twin.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -36,28 +33,15 @@ template <class S, class U> RECTSAMPLE_INLINE S inverse_power_of_two_bits(const 
     return k;
 }
 
-/// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits;
-/// packets fall back to 1/m.
+/// A power of two near 1/m (m > 0): scaling by it is exact. Scalars use the exponent bits; the
+/// packet headers (pack4.hpp, pack8.hpp, pack_twin.hpp) add their own overloads; other lane
+/// types fall back to 1/m.
 template <class T> RECTSAMPLE_INLINE T inverse_power_of_two(const T& m) {
     if constexpr (std::is_same<T, float>::value) {
         return inverse_power_of_two_bits<float, std::uint32_t>(m);
     } else if constexpr (std::is_same<T, double>::value) {
         return inverse_power_of_two_bits<double, std::uint64_t>(m);
-    }
-#ifdef RECTSAMPLE_HAS_PACK4
-    else if constexpr (std::is_same<T, f4>::value) {
-        return inverse_power_of_two_f4(m);
-    }
-#endif
-#ifdef RECTSAMPLE_HAS_PACK8
-    else if constexpr (std::is_same<T, f8>::value) {
-        return inverse_power_of_two_f8(m);
-    }
-#endif
-    else if constexpr (is_twin<T>::value) {
-        return T{inverse_power_of_two(m.a), inverse_power_of_two(m.b)};
-    }
-    else {
+    } else {
         return lit<T>(1) / m;
     }
 }

@@ -1,5 +1,6 @@
 // rectsample/testing/adapters.hpp - how a sampler plugs into the checks, the stress tool and
-// the benchmarks: a small adapter type. rectsample's own methods are adapted here.
+// the benchmarks: a small adapter type. rectsample's own methods are adapted here, from the
+// registry (methods.hpp): adapter<M> for each entry M.
 //
 //   struct my_adapter {
 //       static constexpr const char* name = "mine";
@@ -20,13 +21,10 @@
 // example for a user's own sampler.
 #pragma once
 
-#include "../aa.hpp"
-#include "../area.hpp"
-#include "../as.hpp"
-#include "../sr.hpp"
-#include "../sr_cosine.hpp"
+#include "../methods.hpp"
 #include "../stratify.hpp"
 
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
@@ -41,112 +39,61 @@ struct has_direct_pdf<A, T, std::void_t<decltype(std::declval<const A&>().pdf(
                                 std::declval<const rect<T>&>(), std::declval<const vec3<T>&>(),
                                 std::declval<const vec3<T>&>(), std::declval<const vec3<T>&>()))>> : std::true_type {};
 
-/// The baseline: uniform area sampling.
-struct area_adapter {
-    static constexpr const char* name = "area";
+/// A registry entry (methods.hpp) as the harness sees it: the sampler computing in Compute with
+/// the thresholds of Target; pdf(light, p, n, wi) where the sampler has a sampler-free pdf by
+/// direction; the method's own estimator where it draws its own cells (strata::native, weighted).
+template <class M>
+struct adapter {
+    static constexpr const char* name = M::name;
     static constexpr bool has_inverse = true;
-    static constexpr bool unbiased = true;
+    static constexpr bool unbiased = true;  // of sample()'s exact pdf; aa's own estimate() is biased by design
     template <class Compute, class Target = Compute>
-    area_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
-        return area_sampler<Compute>(light, p);
+    auto make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>& n, int nx = 4, int ny = 4) const {
+        return M::template make<Compute, Target>(light, p, n, nx, ny);
     }
-};
-
-/// Spherical rectangles (Urena et al. 2013) with the memo's fixes (or without: "sr-nofix").
-template <bool Fixes>
-struct sr_adapter_t {
-    static constexpr const char* name = Fixes ? "sr" : "sr-nofix";
-    static constexpr bool has_inverse = true;
-    static constexpr bool unbiased = true;
-    template <class Compute, class Target = Compute>
-    sr_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
-        return sr_sampler<Compute>(light, p, Fixes ? sr_params::defaults<Target>() : sr_params::nofix());
-    }
-    template <class T>
+    /// The pdf by direction without a sampler, for the methods whose sampler has one (sr_sampler,
+    /// as_progressive_sampler): what a renderer's MIS weight calls for a BSDF-sampled direction.
+    template <class T, class S = typename M::template sampler<T>,
+              class = decltype(S::pdf(std::declval<const rect<T>&>(), std::declval<const vec3<T>&>(),
+                                      std::declval<const vec3<T>&>()))>
     T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>&, const vec3<T>& wi) const {
-        return sr_sampler<T>::pdf(light, p, wi, Fixes ? sr_params::defaults<scalar_t<T>>() : sr_params::nofix());
+        return S::pdf(light, p, wi);
     }
-};
-using sr_adapter = sr_adapter_t<true>;
-using sr_nofix_adapter = sr_adapter_t<false>;
 
-/// SR composed with the bilinear warp by the receiver's clamped cosines (Hart et al. 2020).
-struct sr_cos_adapter {
-    static constexpr const char* name = "sr-cos";
-    static constexpr bool has_inverse = true;
-    static constexpr bool unbiased = true;
-    template <class Compute, class Target = Compute>
-    sr_cos_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>& n) const {
-        return sr_cos_sampler<Compute>(light, p, n, sr_params::defaults<Target>());
-    }
-};
-
-/// Angular stratification, progressive form (memo eq. 1).
-struct as_progressive_adapter {
-    static constexpr const char* name = "as-progressive";
-    static constexpr bool has_inverse = true;
-    static constexpr bool unbiased = true;
-    template <class Compute, class Target = Compute>
-    as_progressive_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&) const {
-        return as_progressive_sampler<Compute>(light, p, as_params::defaults<Target>());
-    }
-    template <class T>
-    T pdf(const rect<T>& light, const vec3<T>& p, const vec3<T>&, const vec3<T>& wi) const {
-        return as_progressive_sampler<T>::pdf(light, p, wi, as_params::defaults<scalar_t<T>>());
-    }
-};
-
-/// Angular stratification, stratified form (memo Algorithm 1). The generic checks see it
-/// through its u-form over 4 x 4 cells; its own estimator marches nx x ny cells.
-struct as_adapter {
-    static constexpr const char* name = "as";
-    static constexpr bool has_inverse = true;
-    static constexpr bool unbiased = true;
-    template <class Compute, class Target = Compute>
-    as_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&, int nx = 4,
-                             int ny = 4) const {
-        return as_sampler<Compute>(light, p, nx, ny, as_params::defaults<Target>());
-    }
-    template <class T, class G, class Next>
+    /// The method's own estimator of the integral of g(wi) over the light with nx x ny samples
+    /// (only for methods that draw their own cells).
+    template <class T, class G, class Next, methods::strata K = M::kind, class = std::enable_if_t<K != methods::strata::jittered>>
     double estimate(const rect<T>& light, const vec3<T>& p, const vec3<T>& n, int nx, int ny, G&& g, Next&& next) const {
+        const auto s = make<T>(light, p, n, nx, ny);
         double e = 0;
-        make<T>(light, p, n, nx, ny).sample_all(next, [&](const light_sample<T>& ls, T w) {
-            if (ls.valid) e += static_cast<double>(w * g(ls.wi) / ls.pdf);
-        });
+        if constexpr (K == methods::strata::native) {
+            s.sample_all(next, [&](const light_sample<T>& ls, T w) {
+                if (ls.valid) e += static_cast<double>(w * g(ls.wi) / ls.pdf);
+            });
+        } else {
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) {
+                    const auto a = s.sample(i, j, next());
+                    if (a.ls.valid) e += static_cast<double>(a.weight * g(a.ls.wi));
+                }
+        }
         return e;
     }
 };
 
-/// Angular approximation (memo sec. 3.1), consistent form or the memo's literal one. Its
-/// sample() / pdf() are the exact (uniform area) density of its jittered points; its own
-/// estimator uses the approximate cell weights, biased by design.
-template <bool Memo>
-struct aa_adapter_t {
-    static constexpr const char* name = Memo ? "aa-memo" : "aa";
-    static constexpr bool has_inverse = true;
-    static constexpr bool unbiased = true;  // of the generic (exact pdf) form; estimate() is biased
-    template <class Target>
-    static aa_params params() {
-        return Memo ? aa_params::literal<Target>() : aa_params::defaults<Target>();
-    }
-    template <class Compute, class Target = Compute>
-    aa_sampler<Compute> make(const rect<Compute>& light, const vec3<Compute>& p, const vec3<Compute>&, int nx = 4,
-                             int ny = 4) const {
-        return aa_sampler<Compute>(light, p, nx, ny, params<Target>());
-    }
-    template <class T, class G, class Next>
-    double estimate(const rect<T>& light, const vec3<T>& p, const vec3<T>& n, int nx, int ny, G&& g, Next&& next) const {
-        const aa_sampler<T> s = make<T>(light, p, n, nx, ny);
-        double e = 0;
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-                const aa_sample<T> a = s.sample(i, j, next());
-                if (a.ls.valid) e += static_cast<double>(a.weight * g(a.ls.wi));
-            }
-        return e;
-    }
-};
-using aa_adapter = aa_adapter_t<false>;
-using aa_memo_adapter = aa_adapter_t<true>;
+using area_adapter = adapter<methods::area>;
+using aa_adapter = adapter<methods::aa>;
+using aa_memo_adapter = adapter<methods::aa_memo>;
+using as_adapter = adapter<methods::as>;
+using as_progressive_adapter = adapter<methods::as_progressive>;
+using sr_adapter = adapter<methods::sr>;
+using sr_nofix_adapter = adapter<methods::sr_nofix>;
+using sr_cos_adapter = adapter<methods::sr_cos>;
+
+/// f(adapter<M>{}) for the registered method called `name`; false if there is none.
+template <class F>
+bool with_method(std::string_view name, F&& f) {
+    return methods::with_name(name, [&](auto m) { f(adapter<decltype(m)>{}); });
+}
 
 }  // namespace rectsample::testing

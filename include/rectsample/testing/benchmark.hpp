@@ -11,6 +11,7 @@
 
 #include "../analytic.hpp"
 #include "../stratify.hpp"
+#include "adapters.hpp"
 #include "stress_bank.hpp"
 
 #include <benchmark/benchmark.h>

@@ -3,12 +3,14 @@
 //
 //   TEST_CASE("my sampler") { rectsample::testing::require_properties<float>(my_adapter{}); }
 //
-// Needs Catch2 v2 (catch2/catch.hpp) to be included first. Prints how many configurations and
+// Needs Catch2 v2 (catch2/catch.hpp, included here). Prints how many configurations and
 // samples each category really exercised, and the full table on failure.
 #pragma once
 
 #include "checks.hpp"
 #include "chi2.hpp"
+
+#include <catch2/catch.hpp>
 
 #include <iostream>
 

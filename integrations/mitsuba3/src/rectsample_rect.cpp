@@ -3,7 +3,7 @@
 //
 //   <shape type="rectangle">
 //       <emitter type="rectsample_rect">
-//           <string name="method" value="sr"/>          <!-- sr | sr-cos | as-progressive | area -->
+//           <string name="method" value="sr"/>          <!-- a method of rectsample/methods.hpp that runs on packets -->
 //           <rgb name="radiance" value="10"/>
 //       </emitter>
 //   </shape>
@@ -27,34 +27,39 @@
 
 #include <rectsample/drjit.hpp>  // value_traits for Dr.Jit arrays (integration, not library)
 
-#include <rectsample/area.hpp>
-#include <rectsample/as.hpp>
-#include <rectsample/sr.hpp>
-#include <rectsample/sr_cosine.hpp>
+#include <rectsample/methods.hpp>
 
 #include <string>
 
 NAMESPACE_BEGIN(mitsuba)
 
 namespace rsi {
-enum class Method { SR, SRCos, ASProgressive, Area };
-
-inline bool parse_method(const std::string &s, Method &m) {
-    if (s == "sr") m = Method::SR;
-    else if (s == "sr-cos") m = Method::SRCos;
-    else if (s == "as-progressive") m = Method::ASProgressive;
-    else if (s == "area") m = Method::Area;
-    else return false;
-    return true;
+// The methods: the registry's entries that run on packets and JIT arrays (methods.hpp), by index.
+template <class F> void for_each_method(F &&f) {
+    int i = 0;
+    rectsample::methods::for_each([&](auto m) {
+        if constexpr (decltype(m)::packets) f(m, i++);
+    });
 }
-inline const char *method_name(Method m) {
-    switch (m) {
-        case Method::SR: return "sr";
-        case Method::SRCos: return "sr-cos";
-        case Method::ASProgressive: return "as-progressive";
-        case Method::Area: return "area";
-    }
-    return "?";
+/// The index of the method called s, or -1.
+inline int method_index(const std::string &s) {
+    int found = -1;
+    for_each_method([&](auto m, int i) { if (s == decltype(m)::name) found = i; });
+    return found;
+}
+inline std::string method_name(int index) {
+    std::string r = "?";
+    for_each_method([&](auto m, int i) { if (i == index) r = decltype(m)::name; });
+    return r;
+}
+inline std::string method_list() {
+    std::string r;
+    for_each_method([&](auto m, int i) { r += (i ? ", " : "") + std::string(decltype(m)::name); });
+    return r;
+}
+/// f(M{}) for the method of that index.
+template <class F> void visit_method(int index, F &&f) {
+    for_each_method([&](auto m, int i) { if (i == index) f(m); });
 }
 }  // namespace rsi
 
@@ -73,9 +78,9 @@ public:
             Throw("rectsample_rect: found a 'to_world' transformation -- the emitter inherits the "
                   "transformation of its parent rectangle shape");
         const std::string method = props.get<std::string>("method", "sr");
-        if (!rsi::parse_method(method, m_method))
-            Throw("rectsample_rect: unknown method \"%s\" (expected one of: sr, sr-cos, "
-                  "as-progressive, area)", method);
+        m_method = rsi::method_index(method);
+        if (m_method < 0)
+            Throw("rectsample_rect: unknown method \"%s\" (expected one of: %s)", method, rsi::method_list());
         m_radiance = props.get_emissive_texture<Texture>("radiance", 1.f);
         m_flags = +EmitterFlags::Surface;
         if (m_radiance->is_spatially_varying())
@@ -157,16 +162,7 @@ public:
         const rvec3 p{ it.p.x(), it.p.y(), it.p.z() };
         const rectsample::vec2<RFloat> u{ sample.x(), sample.y() };
         rsample ls;
-        switch (m_method) {
-            case rsi::Method::SR: ls = rectsample::sr_sampler<RFloat>(light, p).sample(u); break;
-            case rsi::Method::SRCos:
-                ls = rectsample::sr_cos_sampler<RFloat>(light, p, receiver_normal(it, light)).sample(u);
-                break;
-            case rsi::Method::ASProgressive:
-                ls = rectsample::as_progressive_sampler<RFloat>(light, p).sample(u);
-                break;
-            case rsi::Method::Area: ls = rectsample::area_sampler<RFloat>(light, p).sample(u); break;
-        }
+        rsi::visit_method(m_method, [&](auto m) { ls = make_sampler(m, it, light, p).sample(u); });
 
         DirectionSample3f ds = dr::zeros<DirectionSample3f>();
         ds.p = Point3f(ls.point.x, ls.point.y, ls.point.z);
@@ -194,17 +190,8 @@ public:
         const rectsample::rect<RFloat> light = rectsample::rect_cast<RFloat>(m_rect);
         const rvec3 p{ it.p.x(), it.p.y(), it.p.z() };
         const rvec3 wi{ ds.d.x(), ds.d.y(), ds.d.z() };
-        Float pdf;
-        switch (m_method) {
-            case rsi::Method::SR: pdf = rectsample::sr_sampler<RFloat>(light, p).pdf(wi); break;
-            case rsi::Method::SRCos:
-                pdf = rectsample::sr_cos_sampler<RFloat>(light, p, receiver_normal(it, light)).pdf(wi);
-                break;
-            case rsi::Method::ASProgressive:
-                pdf = rectsample::as_progressive_sampler<RFloat>(light, p).pdf(wi);
-                break;
-            default: pdf = rectsample::area_sampler<RFloat>(light, p).pdf(wi); break;
-        }
+        Float pdf(0.f);
+        rsi::visit_method(m_method, [&](auto m) { pdf = make_sampler(m, it, light, p).pdf(wi); });
         return dr::select(active, pdf, Float(0.f));
     }
 
@@ -233,7 +220,16 @@ public:
     MI_DECLARE_CLASS(RectsampleRect)
 
 private:
-    /// The receiver's normal for sr-cos. Interactions without one (media: n = 0) get the
+    /// The sampler of registry entry M at it.p; the receiver's normal only where M uses it.
+    template <class M>
+    auto make_sampler(M, const Interaction3f &it, const rectsample::rect<RFloat> &light, const rvec3 &p) const {
+        if constexpr (M::uses_normal)
+            return M::template make<RFloat>(light, p, receiver_normal(it, light));
+        else
+            return M::template make<RFloat>(light, p, rvec3{ RFloat(0.f), RFloat(0.f), RFloat(0.f) });
+    }
+
+    /// The receiver's normal for the methods that weight by it (sr-cos). Interactions without one (media: n = 0) get the
     /// direction towards the light's centre, which keeps the sampler valid (the corner weights
     /// are clamped cosines with a floor, so any normal gives an unbiased estimator).
     rvec3 receiver_normal(const Interaction3f &it, const rectsample::rect<RFloat> &light) const {
@@ -279,7 +275,7 @@ private:
     }
 
     ref<Texture> m_radiance;
-    rsi::Method m_method = rsi::Method::SR;
+    int m_method = 0;  ///< index in rsi::for_each_method
     rectsample::rect<float> m_rect{};
     ScalarVector3f m_normal{ 0.f, 0.f, 1.f };
     bool m_swap = false;
