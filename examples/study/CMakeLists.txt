@@ -29,12 +29,13 @@ if(RECTSAMPLE_BUILD_TESTS OR RECTSAMPLE_STUDY_TESTS)
     "RECTSAMPLE_STUDY_TEST_RENDERER=${_rss_renderer}"
     "RECTSAMPLE_STUDY_SCENES=${PROJECT_SOURCE_DIR}/examples/scenes"
     "RECTSAMPLE_STUDY_TMP=${CMAKE_CURRENT_BINARY_DIR}/test-tmp")
-  foreach(_t analysis lemma pvalue resume shards report)
+  foreach(_t analysis lemma pvalue resume shards report merge)
     add_test(NAME study.${_t}
              COMMAND ${RECTSAMPLE_STUDY_PYTHON} -m unittest -v tests.test_${_t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(study.${_t} PROPERTIES LABELS study ENVIRONMENT "${_rss_env}" TIMEOUT 120)
   endforeach()
+  set_tests_properties(study.merge PROPERTIES TIMEOUT 300)  # ten small reports
   add_test(NAME study.rejects_missing_renderer
            COMMAND ${RECTSAMPLE_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/rectsample-study
                    --renderer /nonexistent/rectsample-render --out ${CMAKE_CURRENT_BINARY_DIR}/test-tmp/missing)

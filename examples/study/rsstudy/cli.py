@@ -7,6 +7,7 @@ import shlex
 import sys
 import tempfile
 
+from . import grid as gridmod
 from .common import (DEFAULT_METHODS, MEMO_METHODS, MEMO_SCENES, Progress, ResumableCSV, StudyError,
                      light_sample_counts, parse_shard, select_shard)
 
@@ -69,7 +70,10 @@ def build_parser():
     p.add_argument("--shard", help="K/N: run the deterministic K-th of N parts of the grid (merge: concatenate CSVs)")
     p.add_argument("--report-dir", default=os.path.join(REPO, "docs", "results"))
     p.add_argument("--report-name", help="report file stem (default study or study-analytic)")
-    p.add_argument("--no-report", action="store_true", help="run only (shards)")
+    p.add_argument("--no-report", action="store_true", help="run only (a shard's run never reports: merge the "
+                                                            "shards' CSVs with `rectsample-study report`)")
+    p.add_argument("--allow-partial", action="store_true",
+                   help="report even when the CSV is not the whole grid (the report says so at its top)")
     p.add_argument("--baseline", help="method the others are compared with (default aa if present)")
     p.add_argument("--alpha", type=float, default=0.05)
     p.add_argument("--dry-run", action="store_true", help="print the grid and exit")
@@ -84,6 +88,7 @@ def resolve(args):
     sc = SCALES[args.scale]
     cfg = Config()
     cfg.analytic = args.analytic
+    cfg.scale = args.scale
     for k in ("width", "height", "spp", "repeats", "ref_factor", "configs"):
         v = getattr(args, k)
         setattr(cfg, k, sc[k] if v is None else v)
@@ -156,33 +161,32 @@ def resolve(args):
 
 
 def grid(cfg):
-    """The canonical grid order: repeat, then n, then method, then scene (outermost first)."""
-    units = []
-    if cfg.analytic:
-        for r in range(cfg.repeats):
-            for n in cfg.counts:
-                for m in cfg.methods:
-                    units.append({"mode": "analytic", "method": m, "n": n, "repeat": r, "seed": cfg.seed,
-                                  "configs": cfg.configs})
-    else:
-        for r in range(cfg.repeats):
-            for n in cfg.counts:
-                for m in cfg.methods:
-                    for label, path in cfg.scenes:
-                        units.append({"mode": "render", "scene": label, "scene_path": path, "method": m, "n": n,
-                                      "repeat": r, "seed": cfg.seed + r, "spp": cfg.spp, "width": cfg.width,
-                                      "height": cfg.height, "ref_method": cfg.ref_method, "ref_n": cfg.ref_n})
-    return units
+    """The canonical grid order (rsstudy.grid.units)."""
+    return gridmod.units(cfg)
+
+
+def record(cfg):
+    """The grid record of this run (written beside its CSV)."""
+    from .runner import sha256_file
+    tool = cfg.analytic_tool if cfg.analytic else cfg.renderer
+    return gridmod.make_record(gridmod.describe(cfg, cfg.scale, sha256_file(os.path.abspath(tool))), cfg.shard)
 
 
 def run(cfg):
     from . import runner
     units = select_shard(grid(cfg), cfg.shard)
+    rec = record(cfg)
     if cfg.analytic:
         store = ResumableCSV(cfg.csv, runner.ANALYTIC_COLUMNS, runner.ANALYTIC_KEY,
                              rows_per_unit=cfg.configs * len(cfg.categories))
     else:
         store = ResumableCSV(cfg.csv, runner.RENDER_COLUMNS, runner.RENDER_KEY)
+    try:
+        gridmod.write_record(cfg.csv, rec)
+    except StudyError:
+        store.close()
+        raise
+    if not cfg.analytic:
         refs = runner.References(cfg.renderer, cfg.cache, cfg.ref_method, cfg.ref_n, cfg.spp, cfg.width, cfg.height,
                                  cfg.threads)
         work = os.path.join(cfg.out, "work")
@@ -216,39 +220,69 @@ def load_csvs(paths):
     for p in paths:
         if not os.path.isfile(p):
             raise StudyError(f"no such CSV: {p}")
-        frames.append(pd.read_csv(p))
-    df = pd.concat(frames, ignore_index=True)
-    if df.empty:
-        raise StudyError("no rows to analyse")
-    return df
+        frames.append(pd.read_csv(p, dtype=str, keep_default_na=False))
+    return frames
 
 
-def reference_note(df, res):
-    if "ref_noise_D" not in df.columns or (df["mode"] != "render").all():
-        return ("Analytic mode: the exact irradiance of `analytic.hpp` (long double) is the reference; D is the "
-                "mean over configurations of the squared relative error.")
-    r = df[df["mode"] == "render"]
-    noise = r.groupby("scene")["ref_noise_D"].first()
-    dmin = r.groupby("scene")["D"].min()
-    lines = [f"One reference per scene and seed, common to every method: `{r['ref_method'].iloc[0]}` with "
-             f"{int(r['ref_n'].iloc[0])} light samples per point, same size, spp and seed (hence the same hit "
-             "points) as the renders. Its noise, as its expected contribution to D (bounded from a check render at a "
-             "quarter of its samples, assuming a rate >= 1), against the smallest D measured:", "",
-             "| scene | reference noise D | smallest D | ratio |", "|---|---|---|---|"]
-    for s in noise.index:
-        lines.append(f"| {s} | {noise[s]:.3g} | {dmin[s]:.3g} | {noise[s] / dmin[s]:.3f} |")
-    ref_m = r["ref_method"].iloc[0]
-    if ref_m in res["conv"].index:
-        c = res["conv"].loc[ref_m]
-        n_ref = float(r["ref_n"].iloc[0])
-        lines += ["", f"Extrapolating the fitted `{ref_m}` curve to n = {int(n_ref)}: D ≈ "
-                      f"{c['a'] * n_ref ** -c['b']:.3g} (scene average)."]
-    return "\n".join(lines)
+def check_inputs(csv_paths, allow_partial):
+    """Check the CSVs against their grid; refuse (StudyError) unless whole or allow_partial.
+
+    Returns (dataframe of all rows, the Check)."""
+    import pandas as pd
+    frames = load_csvs(csv_paths)
+    chk = gridmod.check(csv_paths, frames)
+    if not chk.complete and not allow_partial:
+        raise StudyError("these CSVs are not one whole study; no report written:\n" + chk.text() +
+                         "\nrun the missing units (resubmit their shards: the CSVs resume, docs/study.md "
+                         "\"Running on a cluster\"), or pass --allow-partial to report anyway (the report says so)")
+    if all(f.empty for f in frames):
+        raise StudyError("no rows to analyse" + ("" if chk.complete else ":\n" + chk.text()))
+    df = pd.concat([pd.read_csv(p) for p in csv_paths], ignore_index=True)  # typed, for the analysis
+    return df, chk
 
 
-def analyse_and_report(csv_paths, report_dir, name, command, settings, baseline=None, alpha=0.05):
+def write_merged(csv_paths, chk, path):
+    """The merged CSV, in the grid's order, with its grid record (as a single 1/1 run would write)."""
+    import csv as csvmod
+    order = getattr(chk, "order", None)
+    if order is None:
+        raise StudyError("--merged-csv needs CSVs with grid records")
+    rows, columns = [], None
+    for p in csv_paths:
+        with open(p, newline="") as f:
+            r = csvmod.DictReader(f)
+            if columns is None:
+                columns = r.fieldnames
+            elif r.fieldnames != columns:
+                raise StudyError(f"{p} has other columns than {csv_paths[0]}")
+            rows += list(r)
+    rows.sort(key=lambda row: order.get(gridmod.unit_key(row, chk.key_cols), len(order)))  # stable: configs stay
+    path = os.path.abspath(path)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = f"{path}.tmp-{os.getpid()}"
+    with open(tmp, "w", newline="") as f:
+        w = csvmod.DictWriter(f, fieldnames=columns, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, path)
+    rec = gridmod.make_record(chk.grid, (1, 1))
+    rp = gridmod.record_path(path)
+    if os.path.exists(rp):
+        os.remove(rp)
+    gridmod.write_record(path, rec)
+    return path
+
+
+def analyse_and_report(csv_paths, report_dir, name, command, settings, baseline=None, alpha=0.05,
+                       allow_partial=False, merged_csv=None):
     from . import analysis, report
-    df = load_csvs(csv_paths)
+    df, chk = check_inputs(csv_paths, allow_partial)
+    if merged_csv:
+        if not chk.complete:
+            print("rectsample-study: note: no merged CSV written (the CSVs are not the whole grid)", file=sys.stderr)
+        else:
+            print(f"rectsample-study: merged CSV ({chk.present} units) written to "
+                  f"{write_merged(csv_paths, chk, merged_csv)}", file=sys.stderr)
     try:
         os.makedirs(report_dir, exist_ok=True)
     except OSError as e:
@@ -256,49 +290,100 @@ def analyse_and_report(csv_paths, report_dir, name, command, settings, baseline=
     if not os.access(report_dir, os.W_OK):
         raise StudyError(f"the report directory {report_dir} is not writable")
     res = analysis.analyse(df, baseline=baseline, alpha=alpha)
-    meta = {"title": f"rectsample-study results: {name}", "name": name, "command": command, "settings": settings,
-            "intro": "Generated by `rectsample-study` (examples/study, docs/study.md) from "
-                     + ", ".join(f"`{os.path.relpath(p, report_dir)}`" for p in csv_paths) + ".",
-            "reference": reference_note(df, res), "discussion": discussion(res)}
+    if not settings and chk.grid is not None:
+        settings = {"grid": f"{chk.record['grid_id']}: {gridmod.summary(chk.grid)}",
+                    "units": f"{chk.present} of {chk.expected}"
+                             + (f", from {chk.nshards} shards" if chk.nshards > 1 else "")}
+    title = f"rectsample-study results: {name}"
+    if not chk.complete:
+        title += f" (PARTIAL: {chk.present} of {chk.expected or '?'} units)"
+        print("rectsample-study: warning: --allow-partial: the report is not of the whole grid:\n" + chk.text(),
+              file=sys.stderr)
+    meta = {"title": title, "name": name, "command": command, "settings": settings,
+            "intro": report.intro(csv_paths, report_dir), "reference": report.reference_note(df, res),
+            "discussion": report.discussion(res), "partial": None if chk.complete else chk.text(limit_per_shard=20)}
     path = report.write_report(res, report_dir, meta)
     return path, res
 
 
-def discussion(res):
-    conv = res["conv"]
-    out = ["**Reading.** "]
-    present = [m for m in ("aa", "as", "sr") if m in conv.index]
-    if not present:
-        out.append("None of the memo's three methods was in this run (only " + ", ".join(conv.index) +
-                   "), so the side-by-side table has no 'ours' column yet; rerun when they are registered. ")
-    for m in conv.index:
-        out.append(f"`{m}` converges at rate {conv.loc[m, 'b']:.3f} "
-                   f"({conv.loc[m, 'b_lo']:.3f}, {conv.loc[m, 'b_hi']:.3f}). ")
-    out.append("Where ours differ from the memo, the known causes are: our references are common to all methods "
-               "(the memo's were per method, which hides bias: AA's bias shows here as a floor and a falling rate); "
-               "our D is measured against the same hit points (camera jitter fixed by the seed), so it isolates "
-               "light-sampling error; our scenes, image size, spp and renderer differ from RenderMan 18; and the "
-               "cost of a light sample here is a small part of a frame that is mostly ray tracing and shading, so "
-               "per-sample cost ratios are closer to 1 and noisier on a shared machine.")
-    return "".join(out)
+def find_csvs(paths):
+    """CSV paths from arguments that are CSVs or run directories (DIR/shard-*/study*.csv, else DIR/study*.csv)."""
+    out = []
+    for p in paths:
+        if os.path.isdir(p):
+            hits = sorted(glob.glob(os.path.join(p, "shard-*", "study*.csv")),
+                          key=lambda q: (len(q), q)) or sorted(glob.glob(os.path.join(p, "study*.csv")))
+            if not hits:
+                raise StudyError(f"no study CSV in {p} (looked for shard-*/study*.csv and study*.csv)")
+            out += hits
+        else:
+            out.append(p)
+    return [os.path.abspath(p) for p in out]
+
+
+def progress(paths, stream=sys.stdout):
+    """How many units are done of how many, per shard, from the CSVs and their grid records."""
+    csvs = find_csvs(paths)
+    frames = load_csvs(csvs)
+    chk = gridmod.check(csvs, frames)
+    if chk.grid is None:
+        raise StudyError("no grid record beside " + ", ".join(csvs))
+    rec = chk.record
+    print(f"grid {rec['grid_id']}: {gridmod.summary(chk.grid)}", file=stream)
+    by_shard = {}
+    for p in csvs:
+        rp = gridmod.record_path(p)
+        if os.path.exists(rp):
+            r = gridmod.read_record(rp)
+            by_shard.setdefault(r["shard"][0], []).append(p)
+    for k in sorted(chk.per_shard):
+        done, total = chk.per_shard[k]
+        where = by_shard.get(k)
+        state = "complete" if done == total else ("no CSV yet" if not where else "incomplete")
+        note = f"  {os.path.relpath(where[0])}" if where else ""
+        print(f"shard {k:>{len(str(chk.nshards))}}/{chk.nshards}: {done:>{len(str(total))}}/{total} units  "
+              f"{state}{note}", file=stream)
+    pct = 100.0 * chk.present / chk.expected if chk.expected else 0.0
+    print(f"total: {chk.present}/{chk.expected} units ({pct:.0f}%)"
+          + ("" if chk.complete else "; " + "; ".join(x.splitlines()[0] for x in chk.problems)), file=stream)
+    return 0 if chk.complete else 1
+
+
+def report_main(argv):
+    rp = argparse.ArgumentParser(
+        prog="rectsample-study report",
+        description="Analyse existing CSVs (e.g. a sharded study's) and write the report. The CSVs are checked "
+                    "against the grid recorded beside them (STEM.grid.json): a report is refused when units are "
+                    "missing, duplicated, or come from different grids or renderer builds.")
+    rp.add_argument("csv", nargs="+", help="CSVs, or run directories (their shard-*/study*.csv)")
+    rp.add_argument("--out", default=os.path.join(REPO, "docs", "results"), help="report directory")
+    rp.add_argument("--name", default="study")
+    rp.add_argument("--baseline")
+    rp.add_argument("--alpha", type=float, default=0.05)
+    rp.add_argument("--allow-partial", action="store_true",
+                    help="report CSVs that are not one whole study anyway; the report says so at its top")
+    rp.add_argument("--merged-csv", help="also write the merged CSV (grid order) and its grid record there")
+    a = rp.parse_args(argv[1:])
+    path, _ = analyse_and_report(find_csvs(a.csv), os.path.abspath(a.out), a.name,
+                                 "rectsample-study " + " ".join(shlex.quote(x) for x in argv), {},
+                                 a.baseline, a.alpha, a.allow_partial, a.merged_csv)
+    print(f"rectsample-study: report written to {path}")
+    return 0
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     try:
         if argv and argv[0] == "report":
-            rp = argparse.ArgumentParser(prog="rectsample-study report")
-            rp.add_argument("csv", nargs="+")
-            rp.add_argument("--out", default=os.path.join(REPO, "docs", "results"))
-            rp.add_argument("--name", default="study")
-            rp.add_argument("--baseline")
-            rp.add_argument("--alpha", type=float, default=0.05)
-            a = rp.parse_args(argv[1:])
-            path, _ = analyse_and_report([os.path.abspath(p) for p in a.csv], os.path.abspath(a.out), a.name,
-                                         "rectsample-study " + " ".join(shlex.quote(x) for x in argv), {},
-                                         a.baseline, a.alpha)
-            print(f"rectsample-study: report written to {path}")
-            return 0
+            return report_main(argv)
+        if argv and argv[0] == "progress":
+            pp = argparse.ArgumentParser(
+                prog="rectsample-study progress",
+                description="Units done of the grid's, per shard, from the CSVs and their grid records (no Slurm "
+                            "accounting needed). Exit 0 when the grid is complete, 1 otherwise.")
+            pp.add_argument("path", nargs="+", help="run directories (their shard-*/study*.csv) or CSVs")
+            a = pp.parse_args(argv[1:])
+            return progress(a.path)
         args = build_parser().parse_args(argv)
         cfg = resolve(args)
         if args.dry_run:
@@ -308,6 +393,10 @@ def main(argv=None):
         csv_path = run(cfg)
         if args.no_report:
             print(f"rectsample-study: rows in {csv_path}")
+            return 0
+        if cfg.shard != (1, 1) and not args.allow_partial:
+            print(f"rectsample-study: rows in {csv_path}; no report: shard {cfg.shard[0]}/{cfg.shard[1]} is a part "
+                  "of the grid (merge the shards with `rectsample-study report CSV...`)")
             return 0
         name = args.report_name or ("study-analytic" if cfg.analytic else "study")
         settings = {"methods": ", ".join(cfg.methods), "light-sample counts": ", ".join(map(str, cfg.counts)),
@@ -321,7 +410,7 @@ def main(argv=None):
                              "renderer": cfg.renderer})
         path, _ = analyse_and_report([csv_path], os.path.abspath(args.report_dir), name,
                                      "rectsample-study " + " ".join(shlex.quote(x) for x in argv), settings,
-                                     args.baseline, args.alpha)
+                                     args.baseline, args.alpha, args.allow_partial)
         print(f"rectsample-study: report written to {path}")
         return 0
     except StudyError as e:
