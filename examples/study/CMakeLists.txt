@@ -36,6 +36,17 @@ if(RECTSAMPLE_BUILD_TESTS OR RECTSAMPLE_STUDY_TESTS)
     set_tests_properties(study.${_t} PROPERTIES LABELS study ENVIRONMENT "${_rss_env}" TIMEOUT 120)
   endforeach()
   set_tests_properties(study.merge PROPERTIES TIMEOUT 300)  # ten small reports
+  # The study on a real Slurm scheduler (issue 24; tests/slurm_cluster.sh): installs slurm-wlm and munge
+  # when missing, starts a private single-node cluster under the build folder, runs the tiny grid
+  # through slurm-submit.sh, cancels and resubmits a task, checks the merge. About 1.5 min. Label
+  # slurm; it runs only with RECTSAMPLE_SLURM_TEST=1 in the environment (scripts/test.sh sets it for
+  # `ctest -L slurm` in build/ci) and as root, and is skipped, with a line saying why, otherwise.
+  if(_rss_renderer)
+    add_test(NAME study.slurm
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_cluster.sh ${CMAKE_CURRENT_BINARY_DIR}/slurm-test
+                     ${_rss_renderer} ${PROJECT_SOURCE_DIR}/examples/scenes)
+    set_tests_properties(study.slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
+  endif()
   add_test(NAME study.rejects_missing_renderer
            COMMAND ${RECTSAMPLE_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/rectsample-study
                    --renderer /nonexistent/rectsample-render --out ${CMAKE_CURRENT_BINARY_DIR}/test-tmp/missing)
