@@ -39,7 +39,8 @@ def build_parser():
         prog="rectsample-study",
         description="The memo's study: error and cost per method over a grid of methods x light-sample counts x "
                     "scenes x repeats, then the analysis (convergence, cost, Lemma 4.1, n-hat) and a report. "
-                    "`rectsample-study report CSV... --out DIR` analyses existing (e.g. merged shard) CSVs.")
+                    "`rectsample-study report CSV|DIR... --out DIR` analyses existing (e.g. shard) CSVs, checked against "
+                    "their grid; `rectsample-study progress DIR...` counts the units done per shard.")
     p.add_argument("--scale", choices=sorted(SCALES), default="default",
                    help="presets: default (~10 min on 2 cores: 96x96, 1 spp, 10 counts, 1 repeat), memo (the memo's "
                         "full scale: 1000x1000, 4 spp, 20 counts, 3 repeats, all memo methods: hours), tiny (tests)")

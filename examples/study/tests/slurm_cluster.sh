@@ -29,9 +29,9 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! comm
   command -v apt-get >/dev/null || skip "slurm-wlm and munge are not installed and there is no apt-get"
   say "installing slurm-wlm and munge (apt-get)"
   export DEBIAN_FRONTEND=noninteractive
-  if ! timeout 600 apt-get install -y -q slurm-wlm munge >"${TMPDIR:-/tmp}/slurm-test-apt.log" 2>&1; then
+  if ! timeout 600 apt-get install -y -q --no-install-recommends slurm-wlm munge >"${TMPDIR:-/tmp}/slurm-test-apt.log" 2>&1; then
     timeout 300 apt-get update -q >>"${TMPDIR:-/tmp}/slurm-test-apt.log" 2>&1 || true
-    timeout 600 apt-get install -y -q slurm-wlm munge >>"${TMPDIR:-/tmp}/slurm-test-apt.log" 2>&1 \
+    timeout 600 apt-get install -y -q --no-install-recommends slurm-wlm munge >>"${TMPDIR:-/tmp}/slurm-test-apt.log" 2>&1 \
       || skip "apt-get could not install slurm-wlm and munge (log: ${TMPDIR:-/tmp}/slurm-test-apt.log)"
   fi
 fi
@@ -39,6 +39,17 @@ id munge >/dev/null 2>&1 || skip "the munge package created no munge user"
 say "$(slurmctld -V), $(munged -V 2>&1 | head -1)"
 
 # ---------------------------------------------------------------- a private cluster
+# daemons left by an earlier run of this test that was killed (a CTest timeout): stop those only, by
+# the pids they wrote under WORKDIR, when their command line names WORKDIR
+for pidfile in "$W/slurmd.pid" "$W/slurmctld.pid" "$W/munge/munged.pid"; do
+  p=$(cat "$pidfile" 2>/dev/null || true)
+  if [ -n "$p" ] && tr '\0' ' ' <"/proc/$p/cmdline" 2>/dev/null | grep -qF "$W/"; then
+    echo "stopping pid $p left by an earlier run ($pidfile)"
+    kill -TERM "$p" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.2; done
+    kill -KILL "$p" 2>/dev/null || true
+  fi
+done
 rm -rf "$W"
 mkdir -p "$W"/{munge,state,slurmd,user}
 PIDS=()
