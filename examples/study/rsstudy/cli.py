@@ -245,7 +245,7 @@ def check_inputs(csv_paths, allow_partial):
 def write_merged(csv_paths, chk, path):
     """The merged CSV, in the grid's order, with its grid record (as a single 1/1 run would write)."""
     import csv as csvmod
-    order = getattr(chk, "order", None)
+    order = chk.order
     if order is None:
         raise StudyError("--merged-csv needs CSVs with grid records")
     rows, columns = [], None

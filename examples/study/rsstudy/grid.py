@@ -163,6 +163,8 @@ class Check:
         self.present = 0
         self.per_shard = {}     # k -> (done, total, csv paths)
         self.nshards = 1
+        self.order = None       # unit key -> index in the grid's order
+        self.key_cols = None
 
     @property
     def complete(self):
