@@ -21,6 +21,13 @@ if(RECTSAMPLE_BUILD_TESTS)
   # a smoke run: every benchmark once, very short (timing is not asserted anywhere)
   add_test(NAME bench_smoke COMMAND rectsample-bench --benchmark_min_time=0.001 --categories=typical)
   set_tests_properties(bench_smoke PROPERTIES LABELS benchmarks)
+  # --benchmark_format=json: stdout is Google Benchmark's JSON (the ratio table goes to stderr),
+  # its context names the processor
+  add_test(NAME bench_json_format COMMAND sh -c "\"$<TARGET_FILE:rectsample-bench>\" --methods=area --categories=typical \
+--benchmark_filter=area/sample1/typical/float --benchmark_min_time=0.001 --benchmark_format=json 2>/dev/null | \
+python3 -c \"import json, sys; d = json.load(sys.stdin); assert d['context']['cpu_model'] and d['benchmarks'], d; \
+print('json ok:', len(d['benchmarks']), 'benchmark(s) on', d['context']['cpu_model'])\"")
+  set_tests_properties(bench_json_format PROPERTIES LABELS benchmarks)
   # the cost floors (floor.hpp; run only when named): every row once
   add_test(NAME bench_floor_smoke COMMAND rectsample-bench --methods=sr-floor,sr-floor-plain,as-floor --benchmark_min_time=0.001
                                           --categories=typical)

@@ -1,9 +1,11 @@
 // rectsample-bench: per-sample cost of every method x operation x category x precision, with
 // the area baseline in the same run, and a closing table of ratios to area.
 //   rectsample-bench [--methods a,b,...] [--categories c,...] [google benchmark flags]
+// --benchmark_format=json puts Google Benchmark's JSON on stdout and the ratio table on
+// stderr; the context (JSON "context", the console header) names the processor (cpu_model).
 // --methods also takes sr-floor, sr-floor-plain and as-floor (only when named): the cost floors
-// of floor.hpp.
-#include "floor.hpp"
+// of dev/floor.hpp (a development instrument).
+#include "dev/floor.hpp"
 #include "methods.hpp"
 
 #include <rectsample/testing/benchmark.hpp>
@@ -14,7 +16,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,10 +27,14 @@ namespace {
 using namespace rectsample;
 using namespace rectsample::testing;
 
-// Records the real time per sample of every run (medians over repetitions are taken at the end).
-class ratio_reporter : public benchmark::ConsoleReporter {
+// Records the real time per sample of every run (medians over repetitions are taken at the end)
+// and hands every report on to the display reporter --benchmark_format asked for.
+class ratio_reporter : public benchmark::BenchmarkReporter {
 public:
+    explicit ratio_reporter(benchmark::BenchmarkReporter& display) : display_(display) {}
     std::map<std::string, std::vector<double>> ns;
+    bool ReportContext(const Context& c) override { return display_.ReportContext(c); }
+    void Finalize() override { display_.Finalize(); }
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs) {
             if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
@@ -37,9 +45,23 @@ public:
             const double ns_iter = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e9;
             ns[base].push_back(ns_iter / it->second);
         }
-        ConsoleReporter::ReportRuns(runs);
+        display_.ReportRuns(runs);
     }
+
+private:
+    benchmark::BenchmarkReporter& display_;
 };
+
+/// The processor's name as the system reports it (/proc/cpuinfo), for the context of every output.
+std::string cpu_model() {
+    std::ifstream f("/proc/cpuinfo");
+    for (std::string line; std::getline(f, line);)
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+        }
+    return "unknown";
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -131,10 +153,18 @@ int main(int argc, char** argv) {
     std::vector<std::string> methods = rectsample::tools::method_names(), cats;
     for (auto c : all_categories) cats.push_back(to_string(c));
     std::vector<char*> rest{argv[0]};
+    std::string format = "console";
     for (int i = 1; i < argc; ++i) {
         if (!std::strncmp(argv[i], "--methods=", 10)) methods = split(argv[i] + 10);
         else if (!std::strncmp(argv[i], "--categories=", 13)) cats = split(argv[i] + 13);
-        else rest.push_back(argv[i]);
+        else {
+            if (!std::strncmp(argv[i], "--benchmark_format=", 19)) format = argv[i] + 19;
+            rest.push_back(argv[i]);
+        }
+    }
+    if (format != "console" && format != "json") {
+        std::fprintf(stderr, "rectsample-bench: --benchmark_format must be console or json\n");
+        return 2;
     }
     if (std::find(methods.begin(), methods.end(), "area") == methods.end()) methods.insert(methods.begin(), "area");
     std::vector<category> cs;
@@ -164,10 +194,16 @@ int main(int argc, char** argv) {
 #endif
     int rargc = static_cast<int>(rest.size());
     benchmark::Initialize(&rargc, rest.data());
-    ratio_reporter rep;
+    benchmark::AddCustomContext("cpu_model", cpu_model());
+    std::unique_ptr<benchmark::BenchmarkReporter> display;
+    if (format == "json") display = std::make_unique<benchmark::JSONReporter>();
+    else display = std::make_unique<benchmark::ConsoleReporter>();
+    ratio_reporter rep(*display);
     benchmark::RunSpecifiedBenchmarks(&rep);
-    // ratio table: every row against area/<same operation>/<category>/<precision>
-    std::printf("\n| benchmark | ns/sample | ratio to area |\n|---|---|---|\n");
+    // ratio table: every row against area/<same operation>/<category>/<precision>; on stdout after
+    // the console table, on stderr when stdout carries JSON
+    std::FILE* out = format == "console" ? stdout : stderr;
+    std::fprintf(out, "\n| benchmark | ns/sample | ratio to area |\n|---|---|---|\n");
     for (const auto& [name, v] : rep.ns) {
         const double t = median(v);
         const auto p1 = name.find('/'), p2 = name.find('/', p1 + 1);
@@ -176,8 +212,8 @@ int main(int argc, char** argv) {
         if (op == "batch16") op = "sample16";  // 16 samples per point either way
         const std::string base = "area/" + op + name.substr(p2);
         const auto it = rep.ns.find(base);
-        if (it != rep.ns.end()) std::printf("| %s | %.2f | %.2fx |\n", name.c_str(), t, t / median(it->second));
-        else std::printf("| %s | %.2f | - |\n", name.c_str(), t);
+        if (it != rep.ns.end()) std::fprintf(out, "| %s | %.2f | %.2fx |\n", name.c_str(), t, t / median(it->second));
+        else std::fprintf(out, "| %s | %.2f | - |\n", name.c_str(), t);
     }
     benchmark::Shutdown();
     return 0;

@@ -24,19 +24,21 @@ rectsample_test(test_as as test_as.cpp)
 rectsample_test(test_aa aa test_aa.cpp)
 rectsample_test(test_as_aa_properties properties test_as_aa_properties.cpp)
 rectsample_test(test_sr_properties properties test_sr_properties.cpp)
-rectsample_test(test_floor benchmarks test_floor.cpp)  # benchmarks/floor.hpp
+rectsample_test(test_floor benchmarks test_floor.cpp)  # benchmarks/dev/floor.hpp
 
 # SIMD: std::experimental::native_simd<float> at x86-64-v3 (8 lanes) when the compiler can target it
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=x86-64-v3 RECTSAMPLE_HAS_X86_64_V3)
 rectsample_test(test_simd simd test_simd.cpp)
 rectsample_test(test_sr sr test_sr.cpp)
+rectsample_test(test_registry registry test_registry.cpp)
 if(RECTSAMPLE_HAS_X86_64_V3)
   # run only where the CPU has AVX2 (the test binary would SIGILL otherwise)
   execute_process(COMMAND grep -q avx2 /proc/cpuinfo RESULT_VARIABLE _no_avx2 OUTPUT_QUIET ERROR_QUIET)
   if(_no_avx2 EQUAL 0)
     target_compile_options(test_simd PRIVATE -march=x86-64-v3)
     target_compile_options(test_sr PRIVATE -march=x86-64-v3)
+    target_compile_options(test_registry PRIVATE -march=x86-64-v3)
   endif()
 endif()
 

@@ -1,9 +1,9 @@
-// The cost floors of benchmarks/floor.hpp compute the maps they stand for: in double on the
+// The cost floors of benchmarks/dev/floor.hpp compute the maps they stand for: in double on the
 // typical category, where the textbook evaluations are accurate, sr-floor's samples are sr's and
 // as-floor's are as-progressive's (the same u -> the same point, the same pdf). A floor that
 // skipped work would time less than the map costs, and docs/performance.md's argument from it
 // ("A floor for the remaining targets") would not hold.
-#include "../benchmarks/floor.hpp"
+#include "../benchmarks/dev/floor.hpp"
 
 #include <rectsample/as.hpp>
 #include <rectsample/sr.hpp>

@@ -16,7 +16,7 @@ void usage(std::FILE* out) {
     std::fprintf(out,
                  "usage: rectsample-stress [--method M] [--precision float|double] [--category C|all|extended]\n"
                  "                         [--count N] [--samples-per-config K] [--bias-configs B] [--seed S]\n"
-                 "                         [--axis-aligned] [--json]\n"
+                 "                         [--axis-aligned] [--json] | --list-methods\n"
                  "  M: ");
     for (const auto& m : rectsample::tools::method_names()) std::fprintf(out, "%s ", m.c_str());
     std::fprintf(out,
@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
         else if (a == "--json") json = true;
         else if (a == "--axis-aligned") axis_aligned = true;
         else if (a == "--help" || a == "-h") { usage(stdout); return 0; }
+        else if (a == "--list-methods") {  // the registry's names, one per line (for scripts)
+            for (const auto& m : rectsample::tools::method_names()) std::printf("%s\n", m.c_str());
+            return 0;
+        }
         else { std::fprintf(stderr, "rectsample-stress: unknown argument %s\n", a.c_str()); usage(stderr); return 2; }
     }
     std::vector<category> cats;

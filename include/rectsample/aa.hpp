@@ -18,10 +18,6 @@
 #pragma once
 
 #include "area.hpp"
-#include "detail/as_hit.hpp"
-#include "detail/trig.hpp"
-#include "light_sample.hpp"
-#include "rect.hpp"
 
 #include <type_traits>
 
@@ -63,96 +59,78 @@ public:
 
     /// nx x ny equal-area cells (rectangular cells when nx != ny: any sample count factors).
     aa_sampler(const rect<T>& light, const vec3<T>& p, int nx, int ny, const aa_params& prm)
-        : v_(light, p), nx_(nx > 0 ? nx : 1), ny_(ny > 0 ? ny : 1), ok_(nx > 0 && ny > 0) {
+        : area_(light, p), nx_(nx > 0 ? nx : 1), ny_(ny > 0 ? ny : 1), ok_(nx > 0 && ny > 0) {
+        const detail::rect_view<T>& v = area_.view();
         dx_ = light.lx / lit<T>(static_cast<long double>(nx_));
         dy_ = light.ly / lit<T>(static_cast<long double>(ny_));
-        inv_area_ = lit<T>(1) / (light.lx * light.ly);
         cell_area_ = dx_ * dy_;
         const T rmin = vmin(dx_, dy_) * lit<T>(0.5);
         k_ = prm.memo ? rmin * rmin : cell_area_ * lit<T>(0.31830988618379067154L);  // R^2
         oblique_ = !prm.memo;
         // memo sec. 3.4: r^2 = (A / pi) / |p - c|^2 < eps^2
-        const T xc = v_.f.x0 + light.lx * lit<T>(0.5), yc = v_.f.y0 + light.ly * lit<T>(0.5);
+        const T xc = v.f.x0 + light.lx * lit<T>(0.5), yc = v.f.y0 + light.ly * lit<T>(0.5);
         const T eps = lit<T>(prm.taylor);
         taylor_ =
-            light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v_.f.h * v_.f.h);
-        inv_h_ = lit<T>(1) / select<T>(v_.f.valid, v_.f.h, lit<T>(1));
+            light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v.f.h * v.f.h);
     }
 
-    mask valid() const { return v_.f.valid && mask(ok_); }
+    mask valid() const { return area_.valid() && mask(ok_); }
     int nx() const { return nx_; }
     int ny() const { return ny_; }
 
     /// Cell (i, j) jittered by xi (memo sec. 3.1 steps 1-2) and its weight omega(C_k) (step 3, eq. 2).
     aa_sample<T> sample(int i, int j, const vec2<T>& xi) const {
+        const detail::rect_view<T>& v = area_.view();
         const T fi = lit<T>(static_cast<long double>(i)), fj = lit<T>(static_cast<long double>(j));
-        const T a = clamp((fi + xi.x) * dx_, lit<T>(0), v_.lx);
-        const T b = clamp((fj + xi.y) * dy_, lit<T>(0), v_.ly);
+        const T a = clamp((fi + xi.x) * dx_, lit<T>(0), v.lx);
+        const T b = clamp((fj + xi.y) * dy_, lit<T>(0), v.ly);
         aa_sample<T> r;
-        r.ls = point(a, b, valid() && mask(i >= 0 && i < nx_ && j >= 0 && j < ny_));
+        r.ls = area_.at(a, b, {a / v.lx, b / v.ly});
+        r.ls.valid = r.ls.valid && mask(ok_ && i >= 0 && i < nx_ && j >= 0 && j < ny_);
+        r.ls = detail::sanitize(r.ls);
         // cell centre relative to the foot of p
-        const T xc = v_.f.x0 + (fi + lit<T>(0.5)) * dx_, yc = v_.f.y0 + (fj + lit<T>(0.5)) * dy_;
-        const T dc2 = xc * xc + yc * yc + v_.f.h * v_.f.h;
+        const T xc = v.f.x0 + (fi + lit<T>(0.5)) * dx_, yc = v.f.y0 + (fj + lit<T>(0.5)) * dy_;
+        const T dc2 = xc * xc + yc * yc + v.f.h * v.f.h;
         const T dc = sqrt(dc2), e = sqrt(dc2 + k_);
         const T omega = lit<T>(6.28318530717958647693L) * k_ / (e * (e + dc));  // eq. 2, cancellation-free
-        const T disk = oblique_ ? omega * v_.f.h / dc : omega;
+        const T disk = oblique_ ? omega * v.f.h / dc : omega;
         const T d = r.ls.distance;
         const T id = lit<T>(1) / d;  // sec. 3.4: |B_k| cos theta' / d^2, as dimensionless factors
-        const T area_w = (cell_area_ * id * id) * (v_.f.h * id);
+        const T area_w = (cell_area_ * id * id) * (v.f.h * id);
         r.weight = select<T>(r.ls.valid, select<T>(taylor_, area_w, disk), lit<T>(0));
         r.weight = select<T>(isfinite(r.weight), r.weight, lit<T>(0));
         return r;
     }
 
-    /// Exact-pdf form for the generic harness: u -> uniform point (the density of AA's jittered
-    /// samples is uniform in area whatever n is); pdf d^2 / (cos theta' A).
-    light_sample<T> sample(const vec2<T>& u) const { return point(u.x * v_.lx, u.y * v_.ly, valid()); }
-
+    /// Exact-pdf form for the generic harness: the density of AA's jittered samples is uniform in
+    /// area whatever n is, so sample(u), pdf(wi) and invert are area sampling's (area.hpp).
+    light_sample<T> sample(const vec2<T>& u) const { return valid_only(area_.sample(u)); }
     /// The exact density of AA's samples at wi (uniform area, per sr), for MIS.
-    T pdf(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = detail::as_hit(v_, wi);
-        const T pdf = h.t * h.t * inv_area_ / h.cos_light;
-        return select<T>(h.inside && valid() && isfinite(pdf), pdf, lit<T>(0));
-    }
-
+    T pdf(const vec3<T>& wi) const { return select<T>(valid(), area_.pdf(wi), lit<T>(0)); }
     /// Inverse of the u-form.
-    light_inverse<T> invert(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = detail::as_hit(v_, wi);
-        light_inverse<T> r;
-        const T top = lit<T>(one_minus_epsilon<T>());
-        r.u = {clamp(h.a / v_.lx, lit<T>(0), top), clamp(h.b / v_.ly, lit<T>(0), top)};
-        r.valid = h.inside && valid();
-        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
-        return r;
-    }
-
+    light_inverse<T> invert(const vec3<T>& wi) const { return valid_only(area_.invert(wi)); }
     /// The u of the point with rectangle parameters uv (seen along wi): uv itself (the u-form).
-    light_inverse<T> invert(const vec3<T>&, const vec2<T>& uv) const {
-        light_inverse<T> r = detail::uv_inverse(v_, uv);
-        r.valid = r.valid && valid();
-        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
-        return r;
-    }
+    light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return valid_only(area_.invert(wi, uv)); }
 
     /// True where the sec. 3.4 fallback is active (weights = exact area-sampling weights).
     mask taylor_regime() const { return taylor_; }
 
 private:
-    light_sample<T> point(const T& a, const T& b, const mask& ok) const {
-        light_sample<T> r;
-        v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
-        const T d = r.distance;
-        r.pdf = (d * (d * inv_area_)) * (d * inv_h_);  // (d^2 / A) (d / h): in range for any scale
-        r.uv = {a / v_.lx, b / v_.ly};
-        r.valid = ok;
+    light_sample<T> valid_only(light_sample<T> r) const {
+        r.valid = r.valid && mask(ok_);
         return detail::sanitize(r);
     }
+    light_inverse<T> valid_only(light_inverse<T> r) const {
+        r.valid = r.valid && mask(ok_);
+        r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
+        return r;
+    }
 
-    detail::rect_view<T> v_;
+    area_sampler<T> area_;  ///< AA's samples are area sampling's, in cells
     int nx_, ny_;
     bool ok_;
     bool oblique_ = true;
-    T dx_, dy_, inv_area_, cell_area_, k_, inv_h_;
+    T dx_, dy_, cell_area_, k_;
     mask taylor_;
 };
 

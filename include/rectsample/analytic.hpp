@@ -172,8 +172,8 @@ T projected_solid_angle(const rect<T>& light, const vec3<T>& p, const vec3<T>& n
     T r = std::abs(sum) * T(0.5);
     // The terms are ~ the edges' angles; for a far light seen at a grazing angle their sum is
     // far smaller (~ h^2 / d^4 against 1 / d for the light's own normal), and their rounding is
-    // all of it (measured: 2.4e-2 relative error in double, 5e-5 in long double, at distance 1000
-    // and height 1e-3 from a unit light). Where more than a digit cancels and the light is
+    // all of it (percents in double at distance 1000 and height 1e-3 from a unit light: the test
+    // in tests/test_core.cpp). Where more than a digit cancels and the light is
     // far (distance >= 3 diameters), quadrature of the smooth integrand instead.
     if (!(magnitude <= T(16) * std::abs(sum))) {
         const T dx = f.x0 > T(0) ? f.x0 : (f.x1 < T(0) ? -f.x1 : T(0));

@@ -22,15 +22,20 @@ public:
     /// False where no direction can reach the light (p behind a one-sided light, on its plane, bad input).
     mask valid() const { return v_.f.valid; }
 
+    /// The light seen from p (the frame every sampler shares).
+    const detail::rect_view<T>& view() const { return v_; }
+
     /// Uniform point on the light; pdf with respect to solid angle: d^3 / (h * A) = d^2 / (cos theta' * A).
-    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const {
+    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const { return at(u.x * v_.lx, u.y * v_.ly, u); }
+
+    /// The sample at the point with corner-relative coordinates (a, b) = (uv.x lx, uv.y ly).
+    RECTSAMPLE_INLINE light_sample<T> at(const T& a, const T& b, const vec2<T>& uv) const {
         light_sample<T> r;
-        const T a = u.x * v_.lx, b = u.y * v_.ly;
         v_.geometry(a, b, v_.f.x0 + a, v_.f.y0 + b, r.point, r.wi, r.distance);
         // as (d^2 / A) (d / h): dimensionless factors (d^3 alone overflows float for lights
         // ~1e13 away and loses its digits below ~1e-13), d (d / A) so that no product is denormal
         r.pdf = (r.distance * (r.distance * inv_area_)) * (r.distance / v_.f.h);
-        r.uv = u;
+        r.uv = uv;
         r.valid = v_.f.valid;
         return detail::sanitize(r);
     }

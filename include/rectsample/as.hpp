@@ -1,7 +1,7 @@
 // rectsample/as.hpp - Angular Stratification (Pekelis & Hery, Pixar memo 14-01, sec. 3.2).
 //
 // Frame: the light is [x0, x1] x [y0, y1] at height h below p (foot-relative coordinates,
-// rect.hpp). The horizontal angle Theta is the angle a line of the light parallel to its x
+// view.hpp). The horizontal angle Theta is the angle a line of the light parallel to its x
 // edge, y = yl, subtends at p (the memo: the centre line; default here: the such line nearest
 // to the foot of p, see as_params::near_lines); that line is at distance Dx = sqrt(yl^2 + h^2)
 // from p, so a point x on it is seen at phi(x) = atan(x / Dx) and Theta = phi(x1) - phi(x0).
@@ -13,13 +13,11 @@
 // (Algorithm 1). Derivations, deviations from the memo and measurements: docs/methods/as.md.
 #pragma once
 
-#include "area.hpp"
 #include "detail/as_hit.hpp"
-#include "detail/trig.hpp"
 #include "detail/blend.hpp"
 #include "detail/power_of_two.hpp"
-#include "light_sample.hpp"
-#include "rect.hpp"
+#include "detail/trig.hpp"
+#include "view.hpp"
 
 #include <array>
 #include <vector>
@@ -295,7 +293,7 @@ struct as_setup {
         k = inverse_power_of_two(vmax(vmax(xf, yf), h));
         // the regime tests' nearest distances: for the pdf alone xn, yn above (maxss); in the
         // sampler the same values as compares the predictor speculates past, which shortens
-        // the map's chain (benchmarks/ab: sample1 -2.8%, the sampler's pdf +7%; docs/methods/as.md sec. 9)
+        // the map's chain
         const T xr = full ? vmax(vmax(v.f.x0, -v.f.x1), lit<T>(0)) : xn;
         const T yr = full ? vmax(vmax(v.f.y0, -v.f.y1), lit<T>(0)) : yn;
         ax = as_make_axis(v.f.x0, v.f.x1, light.lx, light.ly * inv_area, dx, tx, fx, xf, xr, taylor, k, prm);

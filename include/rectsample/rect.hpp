@@ -66,6 +66,12 @@ struct rect_result {
 
 namespace detail {
 template <class T> bool finite3(const vec3<T>& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+/// A builder's refusal: no light, and why.
+template <class T> rect_result<T> refused(rect_status why) {
+    rect_result<T> r;
+    r.status = why;
+    return r;
+}
 /// |v| without squaring v itself (its squares underflow or overflow for vectors far from unit
 /// length): v divided by its largest component first. 0 for a zero vector; not finite when v is not.
 template <class W> W stable_length(const vec3<W>& v) {
@@ -88,24 +94,18 @@ template <class T>
 rect_result<T> make_rect(const vec3<T>& corner, const vec3<T>& edge_x, const vec3<T>& edge_y,
                          sidedness sides = sidedness::one_sided, T tolerance = T(1e-4)) {
     using W = wide_t<T>;
+    if (!detail::finite3(corner) || !detail::finite3(edge_x) || !detail::finite3(edge_y) || !std::isfinite(tolerance))
+        return detail::refused<T>(rect_status::not_finite);
     rect_result<T> r;
-    if (!detail::finite3(corner) || !detail::finite3(edge_x) || !detail::finite3(edge_y) || !std::isfinite(tolerance)) {
-        r.status = rect_status::not_finite;
-        return r;
-    }
     const vec3<W> ex = vec_cast<W>(edge_x), ey = vec_cast<W>(edge_y);
     W lx = 0, ly = 0;
     vec3<W> ux{}, uy0{};
     const bool nonzero = detail::length_and_unit(ex, lx, ux) && detail::length_and_unit(ey, ly, uy0);
     const W tiny = std::numeric_limits<T>::min() / std::numeric_limits<T>::epsilon();
-    if (!nonzero || !(lx > tiny) || !(ly > tiny) || !std::isfinite(lx * ly) || !(static_cast<T>(lx * ly) > T(0))) {
-        r.status = rect_status::degenerate;
-        return r;
-    }
-    if (!(std::abs(dot(ux, uy0)) <= W(tolerance))) {
-        r.status = rect_status::not_rectangular;
-        return r;
-    }
+    if (!nonzero || !(lx > tiny) || !(ly > tiny) || !std::isfinite(lx * ly) || !(static_cast<T>(lx * ly) > T(0)))
+        return detail::refused<T>(rect_status::degenerate);
+    if (!(std::abs(dot(ux, uy0)) <= W(tolerance)))
+        return detail::refused<T>(rect_status::not_rectangular);
     const vec3<W> n = normalize(cross(ux, uy0));
     const vec3<W> uy = cross(n, ux);  // exactly orthogonal frame
     r.value.s = corner;
@@ -127,9 +127,8 @@ rect_result<T> make_rect_centered(const vec3<T>& center, const vec3<T>& axis_x, 
     const vec3<W> ax = vec_cast<W>(axis_x), ay = vec_cast<W>(axis_y);
     const W la = length(ax), lb = length(ay);
     if (!(la > W(0)) || !(lb > W(0)) || !std::isfinite(la) || !std::isfinite(lb)) {
-        rect_result<T> r;
-        r.status = detail::finite3(axis_x) && detail::finite3(axis_y) ? rect_status::degenerate : rect_status::not_finite;
-        return r;
+        return detail::refused<T>(detail::finite3(axis_x) && detail::finite3(axis_y) ? rect_status::degenerate
+                                                                                   : rect_status::not_finite);
     }
     const vec3<W> ex = ax * (W(2) * W(half_x) / la), ey = ay * (W(2) * W(half_y) / lb);
     const vec3<W> s = vec_cast<W>(center) - ex * W(0.5) - ey * W(0.5);
@@ -143,31 +142,22 @@ template <class T>
 rect_result<T> make_rect_from_corners(const vec3<T>& p0, const vec3<T>& p1, const vec3<T>& p2, const vec3<T>& p3,
                                       sidedness sides = sidedness::one_sided, T tolerance = T(1e-4)) {
     using W = wide_t<T>;
-    rect_result<T> r;
-    if (!detail::finite3(p0) || !detail::finite3(p1) || !detail::finite3(p2) || !detail::finite3(p3)) {
-        r.status = rect_status::not_finite;
-        return r;
-    }
+    if (!detail::finite3(p0) || !detail::finite3(p1) || !detail::finite3(p2) || !detail::finite3(p3))
+        return detail::refused<T>(rect_status::not_finite);
     const vec3<W> q0 = vec_cast<W>(p0), q1 = vec_cast<W>(p1), q2 = vec_cast<W>(p2), q3 = vec_cast<W>(p3);
     const vec3<W> ex = q1 - q0, ey = q3 - q0;
     W lx = 0, ly = 0;
     vec3<W> ex1{}, ey1{};
-    if (!detail::length_and_unit(ex, lx, ex1) || !detail::length_and_unit(ey, ly, ey1)) {
-        r.status = rect_status::degenerate;
-        return r;
-    }
+    if (!detail::length_and_unit(ex, lx, ex1) || !detail::length_and_unit(ey, ly, ey1))
+        return detail::refused<T>(rect_status::degenerate);
     const W size = lx > ly ? lx : ly;
     // the fourth corner must close the parallelogram, in the plane
     const vec3<W> miss = q2 - (q0 + ex + ey);
     const vec3<W> n = normalize(cross(ex1, ey1));
-    if (!(std::abs(dot(miss, n)) <= W(tolerance) * size)) {
-        r.status = rect_status::not_planar;
-        return r;
-    }
-    if (!(detail::stable_length(miss) <= W(tolerance) * size)) {
-        r.status = rect_status::not_rectangular;
-        return r;
-    }
+    if (!(std::abs(dot(miss, n)) <= W(tolerance) * size))
+        return detail::refused<T>(rect_status::not_planar);
+    if (!(detail::stable_length(miss) <= W(tolerance) * size))
+        return detail::refused<T>(rect_status::not_rectangular);
     return make_rect(p0, vec_cast<T>(ex), vec_cast<T>(ey), sides, tolerance);
 }
 
@@ -176,11 +166,10 @@ rect_result<T> make_rect_from_corners(const vec3<T>& p0, const vec3<T>& p1, cons
 template <class U, class T>
 rect<U> rect_cast(const rect<T>& r) {
     rect<U> o;
-    auto c = [](const vec3<T>& v) { return vec3<U>{U(v.x), U(v.y), U(v.z)}; };
-    o.s = c(r.s);
-    o.ux = c(r.ux);
-    o.uy = c(r.uy);
-    o.n = c(r.n);
+    o.s = vec_cast<U>(r.s);
+    o.ux = vec_cast<U>(r.ux);
+    o.uy = vec_cast<U>(r.uy);
+    o.n = vec_cast<U>(r.n);
     o.lx = U(r.lx);
     o.ly = U(r.ly);
     o.two_sided = r.two_sided;

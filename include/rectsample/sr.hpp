@@ -20,7 +20,7 @@
 // VOS denominators of Omega and of the strips are regrouped so that they do not cancel.
 #pragma once
 
-#include "area.hpp"
+#include "view.hpp"
 #include "detail/blend.hpp"
 #include "detail/trig.hpp"
 #include "detail/pack4.hpp"
@@ -102,10 +102,9 @@ template <class T, class U> sin_cos<T> bcast_sc(const sin_cos<U>& u) { return {T
 /// It is S + X (ra + rb) with S = |a||b| + a.b, taken without cancellation as |a x b|^2 /
 /// (|a||b| - a.b) when a.b < 0. For X < 0 that sum cancels where the strip is seen from far along
 /// it (S ~ -X (ra + rb) ~ 2 X^2), and the other form, (ra + X)(rb + X) + hyy = B0^2 B1^2 / ((ra - X)
-/// (rb - X)) + hyy, cancels where the foot is near the edge's line between its corners (hyy < 0;
-/// measured: 0.8% off in float 6e-7 beside the edge at height 1.2e-7): of the two, the one that
-/// keeps more of its terms (tests/test_sr.cpp, 1.9e6 random float configurations: the strip's
-/// half angle within 2.3e-7 rad, against 1.99 rad with the second form alone). One division for both.
+/// (rb - X)) + hyy, cancels where the foot is near the edge's line between its corners (hyy < 0):
+/// of the two, the one that keeps more of its terms (tests/test_sr.cpp bounds the strip's half
+/// angle over random float configurations). One division for both.
 template <class T> RECTSAMPLE_INLINE T edge_den(const T& X, const T& Ds, const T& ra, const T& rb, const T& ly, const T& hyy,
                               const T& bb, const T& y0y1) {
     const T nn = ra * rb, d = Ds + y0y1, one = lit<T>(1);
@@ -192,13 +191,13 @@ template <class T> RECTSAMPLE_INLINE sin_cos<T> rect_half_angle(const T& xa, con
                                               const T& ra0, const T& ra1, const T& rb0, const T& rb1, const T& N) {
     const T d_a0b0 = xa * xb + y0 * y0 + h2, d_a0b1 = xa * xb + y0 * y1 + h2, d_b0b1 = xb * xb + y0 * y1 + h2;
     const T d_a0a1 = xa * xa + y0 * y1 + h2, d_b1a1 = xa * xb + y1 * y1 + h2;
-    // summed as trees: shorter dependency chains (measured: SR pdf 2.54x -> 2.46x of area)
+    // summed as trees: shorter dependency chains
     T D1 = (ra0 * rb0 * rb1 + d_a0b0 * rb1) + (d_a0b1 * rb0 + d_b0b1 * ra0);
     T D2 = (ra0 * rb1 * ra1 + d_a0b1 * ra1) + (d_a0a1 * rb1 + d_b1a1 * ra0);
     // Near the line of an edge, between its corners, the two corners of that edge are seen nearly
     // opposite and the four terms of the triangle holding it cancel (to ~ (distance to the line /
-    // corner distance)^2 of their size; measured: Omega off by 2.1e-2 in float 6.1e-7 beside an
-    // edge at height 1.2e-7, 1% at 2.6e-2 beside a 60-long edge). There the triangle's
+    // corner distance)^2 of their size: Omega loses percents in float beside an edge at a
+    // grazing height, tests/test_sr.cpp). There the triangle's
     // denominator is regrouped as r_c (|a||b| + a.b) + c.(a |b| + b |a|) about that pair (a, b), each
     // part without cancellation: |a||b| + a.b = |a x b|^2 / (|a||b| - a.b), and the one cancelling
     // component of a |b| + b |a| as (a_k^2 |b|^2 - b_k^2 |a|^2) / (a_k |b| - b_k |a|). Rare (more
@@ -278,8 +277,6 @@ private:
         // Invalid lanes (bad input) compute garbage, possibly NaN, that never leaves: every result
         // is selected by valid_ (nothing below waits for the validity test: short dependency chain).
         const T hf = v_.f.h, xa = v_.f.x0, xb = v_.f.x1, ya = v_.f.y0, yb = v_.f.y1;
-        lxo_ = v_.lx;
-        lyo_ = v_.ly;
         // work in units of the setup's largest length (the map is scale-invariant): no overflow
         // of the VOS products (degree 6) for huge or far lights, in float. The length is
         // max(|p - s|_inf, lx, ly), within a factor 3 of the frame's extents, taken from the
@@ -287,18 +284,18 @@ private:
         const vec3<T> ds = p - light.s;
         const T m = vmax(vmax(vmax(abs(ds.x), abs(ds.y)), vmax(abs(ds.z), light.lx)), light.ly);
         const detail::scale_factor<T> k = detail::rescale_factor(m);  // (|VOS|^2 has degree 12)
-        k_ = k.k;
-        ik_ = k.inv;
+        scale_ = k.k;
+        inv_scale_ = k.inv;
         const T xc = (xa + xb) * lit<T>(0.5), yc = (ya + yb) * lit<T>(0.5);
-        const T h = hf * k_, x0 = xa * k_, x1 = xb * k_;
-        lx_ = lxo_ * k_;
-        ly_ = lyo_ * k_;
-        flip_ = (ya + yb) < zero;  // mirror y so that y1 >= |y0| (the map is symmetric)
+        const T h = hf * scale_, x0 = xa * scale_, x1 = xb * scale_;
+        lx_ = v_.lx * scale_;
+        ly_ = v_.ly * scale_;
+        mirror_y_ = (ya + yb) < zero;  // mirror y so that y1 >= |y0| (the map is symmetric)
         // (the same test as a blend: it follows the configuration and sits early on the setup's chain)
         const detail::blend_mask<T> flip_b = detail::blend_mask<T>::less(ya + yb, zero);
-        y0_ = flip_b(-yb, ya) * k_;
-        y1_ = flip_b(-ya, yb) * k_;
-        y0o_ = ya * k_;
+        y0_ = flip_b(-yb, ya) * scale_;
+        y1_ = flip_b(-ya, yb) * scale_;
+        y0_unmirrored_ = ya * scale_;
         h_ = h;
         x0_ = x0;
         x1_ = x1;
@@ -336,7 +333,7 @@ private:
             inv_omega = one / omega_;
         }
         // regimes: sec. 3.4 (light small seen from p: area sampling), sec. 3.3 (Omega unresolved)
-        const T xcs = xc * k_, ycs = yc * k_;
+        const T xcs = xc * scale_, ycs = yc * scale_;
         const T dc2 = xcs * xcs + ycs * ycs + h2;
         const T rad2 = (lx_ * lx_ + ly_ * ly_) * lit<T>(0.25);
         const T tay = static_cast<T>(static_cast<scalar_t<T>>(prm.taylor));
@@ -344,17 +341,17 @@ private:
         // Omega >= small_angle as 1 / Omega <= 1 / small_angle (inf and NaN, i.e. Omega = 0, fail it)
         const T inv_small = static_cast<T>(static_cast<scalar_t<T>>(
             prm.small_angle > 0 ? 1 / prm.small_angle : std::numeric_limits<double>::infinity()));
-        ident_ = mask_and<M>(mask_and<M>(valid_, !taylor_), !(inv_omega <= inv_small));
+        identity_ = mask_and<M>(mask_and<M>(valid_, !taylor_), !(inv_omega <= inv_small));
         const M omega_ok = mask_and<M>(inv_omega > zero, isfinite(inv_omega));
         // (not finite and positive only in lanes that are invalid or in a fallback regime, whose
         // density replaces it: no select on the pdf's path)
         inv_omega_ = inv_omega;
-        valid_ = mask_and<M>(valid_, mask_or<M>(mask_or<M>(taylor_, ident_), omega_ok));
+        valid_ = mask_and<M>(valid_, mask_or<M>(mask_or<M>(taylor_, identity_), omega_ok));
         // every squared distance of the setup and the map contains h^2: with h below sqrt of the
         // smallest normal number (x 8) in units of the largest length, they leave the normal range
-        // of T and nothing computed from them holds (libFuzzer: a light 1e8 times longer than
-        // wide seen from 1e-24 of its length above its plane gave pdfs 1e14 too small). Only
-        // such a point (within ~1e-18 of the light's size of its plane, in float) gets no sample.
+        // of T and nothing computed from them holds (pdfs orders of magnitude off; the fuzz
+        // target's find is a test in tests/test_sr.cpp). Only such a point (within ~1e-18 of the
+        // light's size of its plane, in float) gets no sample.
         constexpr long double h_min_v = 8 * detail::sqrt_min_normal<scalar_t<T>>();  // 2^-60 (float), 2^-508 (double)
         const T h_min = lit<T>(h_min_v);
         valid_ = mask_and<M>(valid_, h >= h_min);
@@ -377,22 +374,22 @@ private:
         const T tiny = lit<T>(std::numeric_limits<scalar_t<T>>::min());
         const T i01 = one / vmax(rho0 * rho1, tiny), ivB = one / vmax(rhov * B0 * B1, tiny);
         const T iB = rhov * ivB;  // 1 / (B0 B1)
-        a0_ = y0 * B1 * iB;
-        c0_ = h * B1 * iB;
-        a1_ = y1 * B0 * iB;
-        c1_ = h * B0 * iB;
-        beta_ = {h * ly_ * iB, hyy * iB};  // (sin, cos) of B = beta1 - beta0
-        e0_ = {N * rho1 * i01, g0 * rho1 * i01};
-        e1_ = {N * rho0 * i01, g1 * rho0 * i01};
+        sin_beta0_ = y0 * B1 * iB;
+        cos_beta0_ = h * B1 * iB;
+        sin_beta1_ = y1 * B0 * iB;
+        cos_beta1_ = h * B0 * iB;
+        beta_diff_ = {h * ly_ * iB, hyy * iB};  // (sin, cos) of B = beta1 - beta0
+        half_e0_ = {N * rho1 * i01, g0 * rho1 * i01};
+        half_e1_ = {N * rho0 * i01, g1 * rho0 * i01};
         const T iA = one / (lx_ * ly_);  // 1 / lx and 1 / ly sharing one division (for uv)
-        ilx_ = ly_ * iA;
-        ily_ = lx_ * iA;
+        inv_lx_ = ly_ * iA;
+        inv_ly_ = lx_ * iA;
         // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
         const T irv = B0 * B1 * ivB;  // 1 / rhov
         const detail::sin_cos<T> vos{vos_raw.s * irv, vos_raw.c * irv};
         const detail::sin_cos<T> comp =
-            detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_.s, -beta_.c}, e0_), e1_);
-        half_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
+            detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_diff_.s, -beta_diff_.c}, half_e0_), half_e1_);
+        half_omega_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
     }
 
 public:
@@ -402,18 +399,18 @@ public:
     sr_sampler(const sr_sampler<U>& o, detail::broadcast_tag)
         : v_(bcast_view(o.v_)) {
         using detail::bcast;
-        valid_ = mask_t<T>(bool(o.valid_)), flip_ = mask_t<T>(bool(o.flip_));
-        taylor_ = mask_t<T>(bool(o.taylor_)), ident_ = mask_t<T>(bool(o.ident_));
+        valid_ = mask_t<T>(bool(o.valid_)), mirror_y_ = mask_t<T>(bool(o.mirror_y_));
+        taylor_ = mask_t<T>(bool(o.taylor_)), identity_ = mask_t<T>(bool(o.identity_));
         x0_ = bcast<T>(o.x0_), x1_ = bcast<T>(o.x1_), y0_ = bcast<T>(o.y0_), y1_ = bcast<T>(o.y1_);
         h_ = bcast<T>(o.h_), h2_ = bcast<T>(o.h2_), lx_ = bcast<T>(o.lx_), ly_ = bcast<T>(o.ly_);
         r00_ = bcast<T>(o.r00_), r01_ = bcast<T>(o.r01_), r10_ = bcast<T>(o.r10_), r11_ = bcast<T>(o.r11_);
-        a0_ = bcast<T>(o.a0_), c0_ = bcast<T>(o.c0_), a1_ = bcast<T>(o.a1_), c1_ = bcast<T>(o.c1_);
-        ilx_ = bcast<T>(o.ilx_), ily_ = bcast<T>(o.ily_);
-        beta_ = detail::bcast_sc<T>(o.beta_), e0_ = detail::bcast_sc<T>(o.e0_);
-        e1_ = detail::bcast_sc<T>(o.e1_), half_ = detail::bcast_sc<T>(o.half_);
+        sin_beta0_ = bcast<T>(o.sin_beta0_), cos_beta0_ = bcast<T>(o.cos_beta0_), sin_beta1_ = bcast<T>(o.sin_beta1_), cos_beta1_ = bcast<T>(o.cos_beta1_);
+        inv_lx_ = bcast<T>(o.inv_lx_), inv_ly_ = bcast<T>(o.inv_ly_);
+        beta_diff_ = detail::bcast_sc<T>(o.beta_diff_), half_e0_ = detail::bcast_sc<T>(o.half_e0_);
+        half_e1_ = detail::bcast_sc<T>(o.half_e1_), half_omega_ = detail::bcast_sc<T>(o.half_omega_);
         omega_ = bcast<T>(o.omega_), inv_omega_ = bcast<T>(o.inv_omega_);
-        k_ = bcast<T>(o.k_), ik_ = bcast<T>(o.ik_), lxo_ = bcast<T>(o.lxo_), lyo_ = bcast<T>(o.lyo_);
-        y0o_ = bcast<T>(o.y0o_), tol_x_ = bcast<T>(o.tol_x_), tol_y_ = bcast<T>(o.tol_y_);
+        scale_ = bcast<T>(o.scale_), inv_scale_ = bcast<T>(o.inv_scale_);
+        y0_unmirrored_ = bcast<T>(o.y0_unmirrored_), tol_x_ = bcast<T>(o.tol_x_), tol_y_ = bcast<T>(o.tol_y_);
     }
 
     mask valid() const { return valid_; }
@@ -422,7 +419,7 @@ public:
     T solid_angle() const { return select<T>(valid_, omega_, lit<T>(0)); }
     /// Which regime each lane is in (for tests and the stress tool): sec. 3.4 fallback, sec. 3.3 fix.
     mask taylor_regime() const { return taylor_; }
-    mask identity_regime() const { return ident_; }
+    mask identity_regime() const { return identity_; }
 
     /// Urena et al. 2013 (first component, eqs. 6-8 as cited by the memo, in half-angle form), or the
     /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.
@@ -445,7 +442,7 @@ private:
         const T top = lit<T>(one_minus_epsilon<T>());
         const T u1 = clamp(u.x, zero, top), u2 = clamp(u.y, zero, top);
         const T cu1 = clamp(cu.x, zero, one), cu2 = clamp(cu.y, zero, one);
-        const mask_t<T> sr = valid_ && !taylor_ && !ident_;
+        const mask_t<T> sr = valid_ && !taylor_ && !identity_;
         // First component (scaled units): Urena eqs. (6)-(8) as x = X / Wt, or the identity
         // (memo secs. 3.3/3.4, Wt = 1). The second component is computed on the homogeneous
         // (X, y Wt, h Wt), so that its square roots need not wait for the division by Wt.
@@ -463,7 +460,7 @@ private:
         const T Ds = X * X + h2_ * (Wt * Wt);  // (x^2 + h^2) Wt^2
         const T D = detail::root(Ds);
         const detail::elevation<T> el = detail::make_elevation(Ds, y0_ * Wt, y1_ * Wt, ly_ * Wt);
-        const T vlo = select<T>(flip_, cu2, u2), vhi = select<T>(flip_, u2, cu2);
+        const T vlo = select<T>(mirror_y_, cu2, u2), vhi = select<T>(mirror_y_, u2, cu2);
         const T P = el.P0 + vlo * el.DR, Q = el.Q1 + vhi * el.DR;
         const T G = detail::root(P * Q), M = D * el.r0 * el.r1;
         const T GM = G * M, inv = one / (GM * Wt);  // the one division after the first component: 1 / (G M Wt)
@@ -471,17 +468,17 @@ private:
         const T x = clamp(X * iW, x0_, x1_);  // x itself (not x0 + a) keeps its precision near the foot
         const T a = clamp(select<T>(sr, x - x0_, u1 * lx_), zero, lx_);
         const T ym = (P - Q) * lit<T>(0.5) * D * M * inv;  // h_v D / sqrt(1 - h_v^2) = (P - Q) D / (2 G Wt)
-        const T y_sr = select<T>(flip_, -ym, ym);
+        const T y_sr = select<T>(mirror_y_, -ym, ym);
         const T bt = u2 * ly_;  // sec. 3.4: uniform on the light
-        const T y = select<T>(taylor_, y0o_ + bt, clamp(y_sr, y0o_, y0o_ + ly_));
-        const T b = clamp(select<T>(taylor_, bt, y - y0o_), zero, ly_);
+        const T y = select<T>(taylor_, y0_unmirrored_ + bt, clamp(y_sr, y0_unmirrored_, y0_unmirrored_ + ly_));
+        const T b = clamp(select<T>(taylor_, bt, y - y0_unmirrored_), zero, ly_);
 
         light_sample<T> r;
-        r.point = v_.s + v_.ux * (a * ik_) + v_.uy * (b * ik_);
+        r.point = v_.s + v_.ux * (a * inv_scale_) + v_.uy * (b * inv_scale_);
         T inv_d = G * G * (Wt * Wt) * inv, dist = M * M * inv;  // G Wt / M and M / (G Wt)
         r.pdf = inv_omega_;
-        if (any_of<T>(ident_))  // sec. 3.3: D^2 / (lx h (h1 - h0)), the density of x uniform, h_v uniform
-            r.pdf = select<T>(ident_, Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR), r.pdf);
+        if (any_of<T>(identity_))  // sec. 3.3: D^2 / (lx h (h1 - h0)), the density of x uniform, h_v uniform
+            r.pdf = select<T>(identity_, Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR), r.pdf);
         if (any_of<T>(taylor_)) {  // sec. 3.4: uniform on the light, d^2 / (cos th' A) = d^3 / (h A)
             const T d2 = Ds + y * y, id = one / detail::root(d2);
             inv_d = select<T>(taylor_, id, inv_d);
@@ -500,9 +497,9 @@ private:
             inv_d = select<T>(off, one / dd, inv_d);
             dist = select<T>(off, dd, dist);
         }
-        r.distance = dist * ik_;
+        r.distance = dist * inv_scale_;
         r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
-        r.uv = {vmin(a * ilx_, one), vmin(b * ily_, one)};
+        r.uv = {vmin(a * inv_lx_, one), vmin(b * inv_ly_, one)};
         r.valid = valid_;
         return detail::sanitize(r);
     }
@@ -536,15 +533,15 @@ public:
         using M = mask_t<T>;
         T pdf = inv_omega_;  // finite and positive in every lane inside and not in a fallback regime
         M ok = in;
-        const M fallback = mask_and<M>(in, mask_or<M>(taylor_, ident_));
+        const M fallback = mask_and<M>(in, mask_or<M>(taylor_, identity_));
         if (any_of<T>(fallback)) {  // densities that depend on the hit: the precise one
             const detail::foot_hit<T> fh = v_.wide_hit(wi);
-            const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * lxo_ * lyo_);
-            const T x = clamp(fh.x * k_, x0_, x1_);
+            const T pa = fh.hit.t * fh.hit.t / (fh.hit.cos_light * v_.lx * v_.ly);
+            const T x = clamp(fh.x * scale_, x0_, x1_);
             const T Ds = x * x + h2_;
             const detail::elevation<T> el = detail::make_elevation(Ds, y0_, y1_, ly_);
             const T pi = Ds * el.r0 * el.r1 / (lx_ * h_ * el.DR);
-            pdf = select<T>(taylor_, pa, select<T>(ident_, pi, pdf));
+            pdf = select<T>(taylor_, pa, select<T>(identity_, pi, pdf));
             // (> 0 also drops a fallback density whose wide-precision hit disagrees about the side
             // for a direction grazing the plane: such a direction misses the light)
             ok = mask_and<M>(ok, mask_or<M>(!fallback, mask_and<M>(isfinite(pdf), pdf > lit<T>(0))));
@@ -577,13 +574,13 @@ private:
         light_inverse<T> r;
         r.valid = valid;
         const T zero = lit<T>(0), one = lit<T>(1), top = lit<T>(one_minus_epsilon<T>());
-        const T a = clamp(ha * k_, zero, lx_), b = clamp(hb * k_, zero, ly_);
-        const T x = clamp(fx * k_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
+        const T a = clamp(ha * scale_, zero, lx_), b = clamp(hb * scale_, zero, ly_);
+        const T x = clamp(fx * scale_, x0_, x1_);  // not x0 + a: keeps its precision near the foot
         const T Ds = x * x + h2_;
-        const T yo = clamp(fy * k_, y0o_, y0o_ + ly_);
+        const T yo = clamp(fy * scale_, y0_unmirrored_, y0_unmirrored_ + ly_);
         // first component: u = (solid angle of the strip [x0, x]) / Omega, from the nearer side
         T u1 = a / lx_;
-        const mask_t<T> sr = r.valid && !taylor_ && !ident_;
+        const mask_t<T> sr = r.valid && !taylor_ && !identity_;
         const T rx0 = detail::root(Ds + y0_ * y0_), rx1 = detail::root(Ds + y1_ * y1_);
         if (any_of<T>(sr)) {
             // in the wide type: near the foot at grazing heights the strip's dot products
@@ -613,12 +610,12 @@ private:
             u1 = select<T>(sr, select<T>(leftn, wn, one - wn), u1);
         }
         // second component (mirrored frame): v (h1 - h0) = h_v - h0 and (1 - v)(h1 - h0) = h1 - h_v
-        const T y = select<T>(flip_, -yo, yo);
-        const T bm = select<T>(flip_, ly_ - b, b);  // y - y0 in the mirrored frame
+        const T y = select<T>(mirror_y_, -yo, yo);
+        const T bm = select<T>(mirror_y_, ly_ - b, b);  // y - y0 in the mirrored frame
         const T ry = detail::root(Ds + y * y);
         const T lo = detail::elevation_diff(y, ry, y0_, rx0, bm, Ds);
         const T hi = detail::elevation_diff(y1_, rx1, y, ry, ly_ - bm, Ds);
-        const T lo_o = select<T>(flip_, hi, lo), hi_o = select<T>(flip_, lo, hi);
+        const T lo_o = select<T>(mirror_y_, hi, lo), hi_o = select<T>(mirror_y_, lo, hi);
         const T tot = lo_o + hi_o;
         const T itot = one / select<T>(tot > zero, tot, one);
         T u2 = select<T>(lo_o <= hi_o, lo_o * itot, one - hi_o * itot);
@@ -676,30 +673,38 @@ private:
         const T half = lit<T>(0.5), zero = lit<T>(0);
         const mask_t<T> lo = u1 < half;
         const sc w = detail::sincos_quadrant(select<T>(lo, u1, cu1) * (omega_ * half));
-        const sc o = detail::sc_sub(half_, w);      // Omega/2 minus the directly computed part
+        const sc o = detail::sc_sub(half_omega_, w);      // Omega/2 minus the directly computed part
         const sc L = detail::sc_select(lo, w, o);   // u Omega / 2
         const sc R = detail::sc_select(lo, o, w);   // (1 - u) Omega / 2
-        const sc tm = detail::sc_add(e0_, L);       // theta_- / 2
-        const sc tp = detail::sc_add(e1_, R);       // theta_+ / 2
+        const sc tm = detail::sc_add(half_e0_, L);       // theta_- / 2
+        const sc tp = detail::sc_add(half_e1_, R);       // theta_+ / 2
         // sin(theta/2) past pi/2 from its complement: sin(B - theta_other/2)
-        const T Sm = select<T>(tm.c < zero, beta_.s * tp.c - beta_.c * tp.s, tm.s);
-        const T Sp = select<T>(tp.c < zero, beta_.s * tm.c - beta_.c * tm.s, tp.s);
+        const T Sm = select<T>(tm.c < zero, beta_diff_.s * tp.c - beta_diff_.c * tp.s, tm.s);
+        const T Sp = select<T>(tp.c < zero, beta_diff_.s * tm.c - beta_diff_.c * tm.s, tp.s);
         // K = cos(beta1 - theta/2) = cos(beta0 + theta_other/2), whichever is a sum of positive terms
-        const T Kp = select<T>(tp.c >= zero, c1_ * tp.c + a1_ * Sp, c0_ * tm.c - a0_ * Sm);
-        const T Km = select<T>(tm.c >= zero, c1_ * tm.c + a1_ * Sm, c0_ * tp.c - a0_ * Sp);
+        const T Kp = select<T>(tp.c >= zero, cos_beta1_ * tp.c + sin_beta1_ * Sp, cos_beta0_ * tm.c - sin_beta0_ * Sm);
+        const T Km = select<T>(tm.c >= zero, cos_beta1_ * tm.c + sin_beta1_ * Sm, cos_beta0_ * tp.c - sin_beta0_ * Sp);
         const T num = Sm * tp.c - tm.c * Sp;  // sin(tau), tau = (theta_- - theta_+)/2
         const T W = detail::root(lit<T>(4) * vmax(Sp * Sm * Kp * Km, zero));
         return {h_ * num, vmax(W, lit<T>(std::numeric_limits<scalar_t<T>>::min()))};  // x = X / W
     }
 
-    detail::rect_view<T> v_;
-    mask_t<T> valid_{}, flip_{}, taylor_{}, ident_{};
-    T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};
-    T r00_{}, r01_{}, r10_{}, r11_{};
-    T a0_{}, c0_{}, a1_{}, c1_{}, ilx_{}, ily_{};
-    detail::sin_cos<T> beta_{}, e0_{}, e1_{}, half_{};
-    T omega_{}, inv_omega_{};
-    T k_{}, ik_{}, lxo_{}, lyo_{}, y0o_{}, tol_x_{}, tol_y_{};
+    // The setup (the broadcast constructor copies each of these). Lengths are in units of the
+    // setup's largest length (times scale_), the y range mirrored so that y1 >= |y0|.
+    detail::rect_view<T> v_;                                  ///< the frame, in the light's own units
+    mask_t<T> valid_{}, mirror_y_{};                          ///< setup valid; y mirrored
+    mask_t<T> taylor_{}, identity_{};                         ///< regimes: sec. 3.4 (area sampling), sec. 3.3 (x uniform)
+    T x0_{}, x1_{}, y0_{}, y1_{}, h_{}, h2_{}, lx_{}, ly_{};  ///< the light's extents and height, h^2, edge lengths
+    T r00_{}, r01_{}, r10_{}, r11_{};                         ///< distances to the corners (x_i, y_j)
+    T sin_beta0_{}, cos_beta0_{}, sin_beta1_{}, cos_beta1_{}; ///< beta_j = atan(y_j / h)
+    detail::sin_cos<T> beta_diff_{};                          ///< B = beta1 - beta0
+    detail::sin_cos<T> half_e0_{}, half_e1_{};                ///< e0 / 2, e1 / 2: the strips beyond the x edges
+    detail::sin_cos<T> half_omega_{};                         ///< Omega / 2
+    T omega_{}, inv_omega_{};                                 ///< Omega [sr] and the pdf 1 / Omega
+    T inv_lx_{}, inv_ly_{};                                   ///< for uv
+    T scale_{}, inv_scale_{};                                 ///< the exact power-of-two scale and its inverse
+    T y0_unmirrored_{};                                       ///< y0 before the mirror (scaled)
+    T tol_x_{}, tol_y_{};                                     ///< sr_inside's tolerances (light units)
 };
 
 }  // namespace rectsample

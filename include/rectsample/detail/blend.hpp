@@ -5,10 +5,9 @@
 // tests (almost always the same way, and the branch skips work), and usually right even for a
 // choice that follows the data: a predicted-wrong jump costs ~20 cycles, but a blend puts a
 // comparison and a blend on the dependency chain of every call. Where a choice follows the
-// configuration and sits early on the chain, the blend wins (measured with benchmarks/ab: SR's
-// mirror test y0 + y1 < 0 in the setup, SR pdf 39.3 -> 36.2 ns; AS's anchor side, as-progressive
-// sample1 81.2 -> 76.8 ns); elsewhere it lost (SR's u < 1/2, edge_den's sides: +3 to +10 ns), so
-// it is used only where measured. `blend_mask` / `blend_max` make the choice in the
+// configuration and sits early on the chain (SR's mirror test y0 + y1 < 0 in the setup, AS's
+// anchor side) the blend wins, elsewhere the jump: so it is used only at those two places
+// (benchmarks/dev/ab times such a change). `blend_mask` / `blend_max` make the choice in the
 // floating-point registers (SSE compare and blend, or maxss), never a jump; packets and other
 // scalars use their own mask and select. The result is the same value either way.
 #pragma once

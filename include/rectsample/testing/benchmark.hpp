@@ -1,6 +1,6 @@
 // rectsample/testing/benchmark.hpp - Google Benchmark fixtures for any sampler adapter
-// (testing/adapters.hpp): a bank of configurations per stress category, and the loops the
-// peers were measured with (shared/notes/anchors.md):
+// (testing/adapters.hpp): a bank of configurations per stress category, and the loops a
+// renderer's calls follow:
 //   sample1  - setup + one sample, the configuration changing at every call (next-event estimation)
 //   sample16 - setup once, then 16 samples (stratified use)
 //   pdf      - setup + pdf of a direction towards the light, configuration changing at every call

@@ -2,7 +2,7 @@
 // rectsample) against a git revision copied in by ab.sh (namespace rectsample_old), each run
 // interleaved with the other and with the area baseline, so that the machine's slow spells land
 // on both sides. Prints the 10th percentile, minimum and median ns per call over the rounds.
-//   benchmarks/ab/ab.sh [REV] [ROUNDS]
+//   benchmarks/dev/ab.sh [REV] [ROUNDS]
 #include <rectsample/area.hpp>
 #include <rectsample/as.hpp>
 #include <rectsample/sr.hpp>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A/B timing of the working tree's headers against those of a git revision, in one process
-# (benchmarks/ab/ab.cpp): for judging a change smaller than the machine's drift between runs.
-#   benchmarks/ab/ab.sh [REV (default HEAD)] [ROUNDS (default 400)]
+# (benchmarks/dev/ab.cpp): for judging a change smaller than the machine's drift between runs.
+#   benchmarks/dev/ab.sh [REV (default HEAD)] [ROUNDS (default 400)]
 # Flags as rectsample-bench (-O2 -march=x86-64-v2). Needs g++ and Google Benchmark's headers
 # (the bank generator includes them; scripts/setup-debian.sh installs both).
 set -euo pipefail
@@ -18,7 +18,7 @@ mv "$work/old/include/rectsample" "$work/old/rso"
 find "$work/old/rso" -name '*.hpp' -exec sed -i \
     -e 's/namespace rectsample\b/namespace rectsample_old/g' -e 's/rectsample::/rectsample_old::/g' \
     -e 's/#include <rectsample\//#include <rso\//g' {} +
-g++ -std=c++17 -O2 -march=x86-64-v2 -I"$root/include" -I"$work/old" "$root/benchmarks/ab/ab.cpp" \
+g++ -std=c++17 -O2 -march=x86-64-v2 -I"$root/include" -I"$work/old" "$root/benchmarks/dev/ab.cpp" \
     -o "$work/ab" -lbenchmark
 echo "working tree against $rev ($(git -C "$root" rev-parse --short "$rev"))"
 "$work/ab" "$rounds"

@@ -1,4 +1,4 @@
-// benchmarks/floor.hpp - a cost floor for SR's sample1: Urena et al.'s textbook map (the
+// benchmarks/dev/floor.hpp - a cost floor for SR's sample1: Urena et al.'s textbook map (the
 // sr-nofix map) with the cheapest evaluation we know, and none of sr.hpp's robustness work.
 //
 // Not a sampler to use: in float it has the textbook map's cancellations (docs/methods/sr.md,
