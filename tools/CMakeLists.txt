@@ -14,6 +14,13 @@ if(RECTSAMPLE_BUILD_TESTS)
   add_test(NAME stress_one_extended_category COMMAND rectsample-stress --method as-progressive --precision double
                                                      --category far-grazing --count 5000 --bias-configs 4 --json)
   set_tests_properties(stress_one_extended_category PROPERTIES PASS_REGULAR_EXPRESSION "\"category\":\"far-grazing\"")
+  # --json carries every counter of the table, the (wi, uv) round trip's included
+  add_test(NAME stress_json_counters COMMAND rectsample-stress --method sr --precision float --category typical
+                                             --count 2000 --bias-configs 1 --json)
+  set_tests_properties(stress_json_counters PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION
+                       "\"inverse_uv_tested\":[1-9][0-9]*,\"inverse_uv_off_1e-3\":[0-9]+,\"inverse_uv_unresolvable\":[0-9]+")
+  add_test(NAME stress_list_methods COMMAND rectsample-stress --list-methods)
+  set_tests_properties(stress_list_methods PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "^area\n(.+\n)*sr\n")
   add_test(NAME stress_rejects_unknown_category COMMAND rectsample-stress --category nosuch)
   set_tests_properties(stress_rejects_unknown_category PROPERTIES PASS_REGULAR_EXPRESSION "unknown category nosuch")
   add_test(NAME stress_rejects_unknown_method COMMAND rectsample-stress --method nosuch)

@@ -232,6 +232,197 @@ inline bias_verdict bias_test(ld mean, ld exact, ld second, ld bound, int n, ld 
     return v;
 }
 
+namespace detail {
+/// One configuration as the checks see it: the tested precision's inputs, the light and point in
+/// long double, the reference frame and solid angle, and the tolerances that follow from them.
+template <class T>
+struct stress_case {
+    typed_configuration<T> tc;
+    rect<ld> L;
+    vec3<ld> p, nr;
+    local_frame<ld> F;
+    ld omega, size, off_tol;
+    bool visible;
+};
+
+/// (1) The pdf against the density actually sampled (finite differences of the long-double map
+/// at u, stepped off kinks and the border of [0,1)^2 where they do not resolve it).
+template <class T, class R>
+void check_density(const stress_case<T>& c, const R& ref, ld e1, ld e2, ld pdf, stress_report& rep) {
+    const ld top_u = static_cast<ld>(one_minus_epsilon<T>());
+    // The finite differences must resolve the density ten times better than the 1e-2 asked
+    // of it. Where the map is not smooth at u - at a stratum's edge (a kink of a stratified
+    // map), or at the border of [0,1)^2, where a solid-angle map under a grazing point
+    // compresses a whole edge of the light into a sliver of u and differences can even
+    // converge to a wrong value - the density is also taken 1e-6, 1e-5 and 1e-4 away on
+    // either side (stencils a quarter of that), and the sample is off only if it is off
+    // from all of them. A sample on the border (a set of measure zero, where no finite
+    // difference need converge) that agrees with none of them counts as "reference not
+    // evaluable", like one whose density resolves nowhere.
+    auto inside = [&](ld v, ld m) { return std::min(std::max(v, m), top_u - m); };
+    ld best = std::numeric_limits<ld>::infinity(), best_dens = 0;
+    auto attempt = [&](ld v1, ld v2, ld step) {
+        ld dens = 0, a_in = 0, b_in = 0, fd_err = 0;
+        if (reference_density(ref, c.L, c.p, c.F.h, v1, v2, dens, a_in, b_in, fd_err, step) && fd_err <= 1e-3L) {
+            const ld e = rel_err(pdf, dens);
+            if (e < best) {
+                best = e;
+                best_dens = dens;
+            }
+        }
+    };
+    attempt(e1, e2, 1e-5L);
+    for (ld delta : {1e-6L, 1e-5L, 1e-4L}) {  // a kink within delta: step off it, stencil delta / 4
+        if (best <= 1e-2L) break;
+        attempt(inside(e1 - delta, delta), inside(e2, delta), delta / 4);
+        attempt(inside(e1 + delta, delta), inside(e2, delta), delta / 4);
+        attempt(inside(e1, delta), inside(e2 - delta, delta), delta / 4);
+        attempt(inside(e1, delta), inside(e2 + delta, delta), delta / 4);
+    }
+    const bool on_border = inside(e1, 1e-4L) != e1 || inside(e2, 1e-4L) != e2;
+    if (on_border && best > 1e-2L) best = std::numeric_limits<ld>::infinity();  // measure zero: unresolvable
+    if (std::isfinite(best)) {
+        if (best > 1e-2L) ++rep.pdf_off_1e2;
+        if (pdf > 2 * best_dens || 2 * pdf < best_dens) ++rep.pdf_off_2x;
+    } else {
+        ++rep.reference_invalid;
+    }
+}
+
+/// The checks of one valid sample ls = s.sample(u) at (a, b, z) in the light's frame: on the
+/// light, its direction and distance, (1) the point vs the exact map and the pdf vs the density,
+/// (2) the pdf by direction, (6) the round trips.
+template <class T, class Adapter, class S, class R, class LS>
+void check_sample(const stress_case<T>& c, const S& s, const R& ref, const vec2<T>& u, const LS& ls, ld pdf,
+                  stress_report& rep) {
+    const rect<ld>& L = c.L;
+    const ld top_u = static_cast<ld>(one_minus_epsilon<T>());
+    const vec3<ld> x = vec_cast<ld>(ls.point);
+    ld a, b, z;
+    light_coords(L, x, a, b, z);
+    if (!(a >= -c.off_tol) || !(a <= L.lx + c.off_tol) || !(b >= -c.off_tol) || !(b <= L.ly + c.off_tol) ||
+        !(std::abs(z) <= c.off_tol))
+        ++rep.off_rect;
+    // the returned direction and distance are those of the returned point, up to the rounding
+    // of the point itself (off_tol) and of a unit vector
+    {
+        const vec3<ld> dx = x - vec_cast<ld>(c.tc.p), wi = vec_cast<ld>(ls.wi);
+        const ld dist = length(dx), wl = length(wi);
+        const ld ang_tol = 4 * c.off_tol / dist + 64 * eps<T>();
+        const bool unit = std::abs(wl - 1) <= 64 * eps<T>();
+        const bool aligned = unit && length(wi / wl - dx / dist) <= ang_tol;
+        const bool dist_ok = std::abs(static_cast<ld>(ls.distance) - dist) <= 4 * c.off_tol + 64 * eps<T>() * dist;
+        if (!(aligned && dist_ok)) ++rep.geometry_off;
+    }
+    // (1) the point vs the exact map, and the pdf vs the density actually sampled
+    const ld e1 = std::min(static_cast<ld>(u.x), top_u), e2 = std::min(static_cast<ld>(u.y), top_u);
+    ld ar = 0, br = 0;
+    if (ref_point(ref, e1, e2, L, ar, br) && std::max(std::abs(a - ar), std::abs(b - br)) > 1e-3L * c.size)
+        ++rep.map_off_1e3;
+    check_density(c, ref, e1, e2, pdf, rep);
+    // (2) pdf by direction; the tolerance follows the conditioning of the ray/plane hit
+    const ld cos_l = std::max<ld>(c.F.h / length(x - c.p), std::numeric_limits<ld>::min());
+    const ld pd = static_cast<ld>(s.pdf(ls.wi));
+    const ld dir_err = rel_err(pd, pdf);
+    if (!(dir_err <= 64 * eps<T>() * (1 + 1 / cos_l))) ++rep.pdf_dir_mismatch;
+    if (!(dir_err <= 1e-3L)) ++rep.pdf_dir_off_1e3;
+    // (6) round trip
+    if constexpr (Adapter::has_inverse) {
+        // the larger of the two coordinates' errors in u; invalid counts as off
+        auto u_off = [&](const auto& iv, ld tol) {
+            const ld d = std::max(std::abs(static_cast<ld>(iv.u.x) - static_cast<ld>(u.x)),
+                                  std::abs(static_cast<ld>(iv.u.y) - static_cast<ld>(u.y)));
+            return !static_cast<bool>(iv.valid) || !(d <= tol);
+        };
+        ++rep.inverse_tested;
+        if (u_off(s.invert(ls.wi), 1e-3L)) ++rep.inverse_off_1e3;
+        if constexpr (has_uv_inverse<S, LS>::value) {
+            ++rep.inverse_uv_tested;
+            if (u_off(s.invert(ls.wi, ls.uv), 1e-3L)) {
+                const vec2<ld> uv{static_cast<ld>(ls.uv.x), static_cast<ld>(ls.uv.y)};
+                if (!u_off(ref.invert(vec_cast<ld>(ls.wi), uv), 1e-4L)) ++rep.inverse_uv_off_1e3;
+                else ++rep.inverse_uv_unresolvable;
+            }
+        }
+    }
+}
+
+/// (4) Unbiasedness of the estimates acc (of Omega, the cosine-weighted solid angle and the
+/// irradiance over n_uniform uniform draws) against exact values with exact standard errors, and
+/// (7) the integral of the pdf over the solid angle, both by adaptive quadrature of the reference.
+template <class T, class R>
+void check_bias_and_integral(const stress_case<T>& c, const R& ref, const ld (&acc)[3], int n_uniform, ld rho,
+                             stress_report& rep) {
+    const rect<ld>& L = c.L;
+    const local_frame<ld>& F = c.F;
+    const vec3<ld>& p = c.p;
+    const vec3<ld>& nr = c.nr;
+    ++rep.bias_configs;
+    const ld exact[3] = {c.omega, cosine_weighted_solid_angle(L, p), projected_solid_angle(L, p, nr)};
+    bool gap = false;
+    auto dir_at = [&](ld aa, ld bb, ld& jac) {
+        const vec3<ld> d = (L.ux * (aa + F.x0) + L.uy * (bb + F.y0)) - F.nf * F.h;  // from p, foot-relative
+        const ld dist = length(d);
+        jac = F.h / (dist * dist * dist);  // d omega / dA = cos / d^2
+        return d / dist;
+    };
+    // the integrands peak at the foot of p (width ~h): pre-split the light geometrically there
+    std::vector<ld> xs = graded_breaks(0, L.lx, -F.x0, F.h), ys = graded_breaks(0, L.ly, -F.y0, F.h);
+    // ... and where the receiver's horizon crosses the light's edges, so that a sliver of the
+    // light above the horizon gets cells of its own instead of falling between the nodes
+    {
+        const ld cc = dot(L.s - p, nr), ga = dot(L.ux, nr), gb = dot(L.uy, nr);
+        auto add = [](std::vector<ld>& v, ld x, ld hi) {
+            if (std::isfinite(x) && x > 0 && x < hi) v.push_back(x);
+        };
+        if (ga != 0) {
+            add(xs, -cc / ga, L.lx);
+            add(xs, -(cc + L.ly * gb) / ga, L.lx);
+        }
+        if (gb != 0) {
+            add(ys, -cc / gb, L.ly);
+            add(ys, -(cc + L.lx * ga) / gb, L.ly);
+        }
+        add_cell_edges(ref, L, xs, ys);  // a stratified mixture's pdf jumps at its cells' edges
+        std::sort(xs.begin(), xs.end());
+        std::sort(ys.begin(), ys.end());
+    }
+    for (int f = 0; f < 3; ++f) {
+        ld sup = 0;  // largest value of f / pdf met by the quadrature: the bound B for Bernstein
+        auto integrand = [&](ld aa, ld bb) -> ld {
+            ld jac;
+            const vec3<ld> w = dir_at(aa, bb, jac);
+            const ld val = f == 0 ? 1 : (f == 1 ? -dot(w, F.nf) : std::max<ld>(0, dot(w, nr)));
+            if (val <= 0) return 0;
+            const ld q = pdf_at(ref, w);
+            if (!(q > 0)) {
+                gap = true;
+                return 0;
+            }
+            sup = std::max(sup, val / q);
+            return val * val / q * jac;
+        };
+        const quadrature_result m2 = integrate_rectangle(integrand, xs, ys, 1e-7L, 0, 1500);
+        const bias_verdict v = bias_test(acc[f] / n_uniform, exact[f], m2.value + m2.error, 2 * sup, n_uniform, rho);
+        rep.max_abs_z = std::max(rep.max_abs_z, std::abs(v.z));
+        if (v.flagged) (f == 0 ? rep.bias_flags_solid_angle : f == 1 ? rep.bias_flags_cosine : rep.bias_flags_irradiance)++;
+    }
+    if (gap) ++rep.support_gaps;
+    auto integrand = [&](ld aa, ld bb) -> ld {
+        ld jac;
+        const vec3<ld> w = dir_at(aa, bb, jac);
+        const ld q = pdf_at(ref, w);
+        return std::isfinite(q) ? q * jac : 0;
+    };
+    const quadrature_result qi = integrate_rectangle(integrand, xs, ys, 1e-9L, 0, 1500);
+    ++rep.integral_tested;
+    const ld err = std::abs(qi.value - 1);
+    const ld tol = 1e-6L + 4 * qi.error;
+    rep.max_integral_error = std::max(rep.max_integral_error, static_cast<double>(err));
+    if (!(err <= tol)) ++rep.integral_off;
+}
+}  // namespace detail
+
 /// Run every per-sample check and the unbiasedness checks of `adapter` in precision T on
 /// `opt.configs` configurations of category `cat`.
 template <class T, class Adapter>
@@ -241,25 +432,27 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
     rep.precision = std::numeric_limits<T>::digits <= 24 ? "float" : (std::numeric_limits<T>::digits <= 53 ? "double" : "long double");
     rep.category = to_string(cat);
     pcg32 g(opt.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(cat) + 1, 17);
-    const ld top_u = static_cast<ld>(one_minus_epsilon<T>());
     const ld rho = std::numeric_limits<T>::digits <= 24 ? 1e-3L : 1e-9L;  // rounding allowance in the bias check
     for (int ci = 0; ci < opt.configs; ++ci) {
         const configuration cfg = draw(cat, g, opt.axis_aligned);
-        const typed_configuration<T> tc = convert<T>(cfg);
-        if (!tc.ok) continue;
+        detail::stress_case<T> c;
+        c.tc = convert<T>(cfg);
+        if (!c.tc.ok) continue;
         ++rep.configs;
-        const rect<ld> L = detail::reference_light(tc.light);
-        const vec3<ld> p = vec_cast<ld>(tc.p), nr = vec_cast<ld>(tc.receiver_normal);
-        const local_frame<ld> F = make_local_frame(L, p);
-        const ld omega = solid_angle(L, p);
-        const bool visible = F.valid && omega > 0;
-        rep.configs_visible += visible;
-        const auto s = adapter.template make<T, T>(tc.light, tc.p, tc.receiver_normal);
-        const auto ref = adapter.template make<ld, T>(L, p, nr);
-        const ld size = std::max(L.lx, L.ly);
+        c.L = detail::reference_light(c.tc.light);
+        c.p = vec_cast<ld>(c.tc.p);
+        c.nr = vec_cast<ld>(c.tc.receiver_normal);
+        c.F = make_local_frame(c.L, c.p);
+        c.omega = solid_angle(c.L, c.p);
+        c.visible = c.F.valid && c.omega > 0;
+        rep.configs_visible += c.visible;
+        const auto s = adapter.template make<T, T>(c.tc.light, c.tc.p, c.tc.receiver_normal);
+        const auto ref = adapter.template make<ld, T>(c.L, c.p, c.nr);
+        const rect<ld>& L = c.L;
+        c.size = std::max(L.lx, L.ly);
         const ld extent = std::max({std::abs(L.s.x), std::abs(L.s.y), std::abs(L.s.z)}) + L.lx + L.ly;
-        const ld off_tol = 8 * detail::eps<T>() * extent;
-        const bool do_bias = ci < opt.bias_configs && visible && Adapter::unbiased;
+        c.off_tol = 8 * detail::eps<T>() * extent;
+        const bool do_bias = ci < opt.bias_configs && c.visible && Adapter::unbiased;
         const int n = do_bias ? std::max(opt.samples, opt.bias_samples) : opt.samples;
         ld acc[3] = {0, 0, 0};
         int n_uniform = 0;  // uniform (not forced) draws, which alone make up the unbiasedness estimate
@@ -274,9 +467,9 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             if (do_bias && !forced) ++n_uniform;  // an invalid draw counts as a zero estimate
             const bool full = k < opt.samples;  // the per-sample checks
             const auto ls = s.sample(u);
-            if (full) ++rep.samples;
             const ld pdf = static_cast<ld>(ls.pdf);
             if (full) {
+                ++rep.samples;
                 if (std::isnan(pdf)) ++rep.nan_pdf;
                 else if (std::isinf(pdf)) ++rep.inf_pdf;
                 else if (pdf < 0) ++rep.negative_pdf;
@@ -286,173 +479,26 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             }
             const bool valid = static_cast<bool>(ls.valid) && pdf > 0 && std::isfinite(pdf);
             if (!valid) {
-                if (full && visible) ++rep.invalid_visible;
+                if (full && c.visible) ++rep.invalid_visible;
                 continue;
             }
-            if (full) ++rep.valid_samples;
-            const vec3<ld> x = vec_cast<ld>(ls.point);
-            ld a, b, z;
-            detail::light_coords(L, x, a, b, z);
-            if (full && (!(a >= -off_tol) || !(a <= L.lx + off_tol) || !(b >= -off_tol) || !(b <= L.ly + off_tol) ||
-                         !(std::abs(z) <= off_tol)))
-                ++rep.off_rect;
-            // the returned direction and distance are those of the returned point, up to the rounding
-            // of the point itself (off_tol) and of a unit vector
             if (full) {
-                const vec3<ld> dx = x - vec_cast<ld>(tc.p), wi = vec_cast<ld>(ls.wi);
-                const ld dist = length(dx), wl = length(wi);
-                const ld ang_tol = 4 * off_tol / dist + 64 * detail::eps<T>();
-                const bool unit = std::abs(wl - 1) <= 64 * detail::eps<T>();
-                const bool aligned = unit && length(wi / wl - dx / dist) <= ang_tol;
-                const bool dist_ok = std::abs(static_cast<ld>(ls.distance) - dist) <= 4 * off_tol + 64 * detail::eps<T>() * dist;
-                if (!(aligned && dist_ok)) ++rep.geometry_off;
+                ++rep.valid_samples;
+                detail::check_sample<T, Adapter>(c, s, ref, u, ls, pdf, rep);
             }
-            // the integrand is evaluated at the sampled point projected onto the light, in long
-            // double: rounding of the returned world point is not the sampler's density
-            const vec3<ld> w = normalize((L.ux * (a + F.x0) + L.uy * (b + F.y0)) - F.nf * F.h);
             if (do_bias && !forced) {  // forced border draws are not uniform: not part of the estimate
-                const ld cl = std::max<ld>(0, -dot(w, F.nf)), cr = std::max<ld>(0, dot(w, nr));
+                // the integrand at the sampled point projected onto the light, in long double:
+                // rounding of the returned world point is not the sampler's density
+                ld a, b, z;
+                detail::light_coords(L, vec_cast<ld>(ls.point), a, b, z);
+                const vec3<ld> w = normalize((L.ux * (a + c.F.x0) + L.uy * (b + c.F.y0)) - c.F.nf * c.F.h);
+                const ld cl = std::max<ld>(0, -dot(w, c.F.nf)), cr = std::max<ld>(0, dot(w, c.nr));
                 acc[0] += 1 / pdf;
                 acc[1] += cl / pdf;
                 acc[2] += cr / pdf;
             }
-            if (!full) continue;
-            // (1) the point vs the exact map, and the pdf vs the density actually sampled
-            ld ar = 0, br = 0;
-            if (detail::ref_point(ref, std::min(static_cast<ld>(u.x), top_u), std::min(static_cast<ld>(u.y), top_u), L, ar, br)) {
-                if (std::max(std::abs(a - ar), std::abs(b - br)) > 1e-3L * size) ++rep.map_off_1e3;
-            }
-            // The finite differences must resolve the density ten times better than the 1e-2 asked
-            // of it. Where the map is not smooth at u - at a stratum's edge (a kink of a stratified
-            // map), or at the border of [0,1)^2, where a solid-angle map under a grazing point
-            // compresses a whole edge of the light into a sliver of u and differences can even
-            // converge to a wrong value - the density is also taken 1e-6, 1e-5 and 1e-4 away on
-            // either side (stencils a quarter of that), and the sample is off only if it is off
-            // from all of them. A sample on the border (a set of
-            // measure zero, where no finite difference need converge) that agrees with none of them
-            // counts as "reference not evaluable", like one whose density resolves nowhere.
-            const ld e1 = std::min(static_cast<ld>(u.x), top_u), e2 = std::min(static_cast<ld>(u.y), top_u);
-            auto inside = [&](ld v, ld m) { return std::min(std::max(v, m), top_u - m); };
-            ld best = std::numeric_limits<ld>::infinity(), best_dens = 0;
-            auto attempt = [&](ld v1, ld v2, ld step) {
-                ld dens = 0, a_in = 0, b_in = 0, fd_err = 0;
-                if (detail::reference_density(ref, L, p, F.h, v1, v2, dens, a_in, b_in, fd_err, step) && fd_err <= 1e-3L) {
-                    const ld e = detail::rel_err(pdf, dens);
-                    if (e < best) {
-                        best = e;
-                        best_dens = dens;
-                    }
-                }
-            };
-            attempt(e1, e2, 1e-5L);
-            for (ld delta : {1e-6L, 1e-5L, 1e-4L}) {  // a kink within delta: step off it, stencil delta / 4
-                if (best <= 1e-2L) break;
-                attempt(inside(e1 - delta, delta), inside(e2, delta), delta / 4);
-                attempt(inside(e1 + delta, delta), inside(e2, delta), delta / 4);
-                attempt(inside(e1, delta), inside(e2 - delta, delta), delta / 4);
-                attempt(inside(e1, delta), inside(e2 + delta, delta), delta / 4);
-            }
-            const bool on_border = inside(e1, 1e-4L) != e1 || inside(e2, 1e-4L) != e2;
-            if (on_border && best > 1e-2L) best = std::numeric_limits<ld>::infinity();  // measure zero: unresolvable
-            if (std::isfinite(best)) {
-                if (best > 1e-2L) ++rep.pdf_off_1e2;
-                if (pdf > 2 * best_dens || 2 * pdf < best_dens) ++rep.pdf_off_2x;
-            } else {
-                ++rep.reference_invalid;
-            }
-            // (2) pdf by direction; the tolerance follows the conditioning of the ray/plane hit
-            const ld cos_l = std::max<ld>(F.h / length(x - p), std::numeric_limits<ld>::min());
-            const ld pd = static_cast<ld>(s.pdf(ls.wi));
-            const ld dir_err = detail::rel_err(pd, pdf);
-            if (!(dir_err <= 64 * detail::eps<T>() * (1 + 1 / cos_l))) ++rep.pdf_dir_mismatch;
-            if (!(dir_err <= 1e-3L)) ++rep.pdf_dir_off_1e3;
-            // (6) round trip
-            if constexpr (Adapter::has_inverse) {
-                // the larger of the two coordinates' errors in u; invalid counts as off
-                auto u_off = [&](const auto& iv, ld tol) {
-                    const ld d = std::max(std::abs(static_cast<ld>(iv.u.x) - static_cast<ld>(u.x)),
-                                          std::abs(static_cast<ld>(iv.u.y) - static_cast<ld>(u.y)));
-                    return !static_cast<bool>(iv.valid) || !(d <= tol);
-                };
-                ++rep.inverse_tested;
-                if (u_off(s.invert(ls.wi), 1e-3L)) ++rep.inverse_off_1e3;
-                if constexpr (detail::has_uv_inverse<decltype(s), decltype(ls)>::value) {
-                    ++rep.inverse_uv_tested;
-                    if (u_off(s.invert(ls.wi, ls.uv), 1e-3L)) {
-                        const vec2<ld> uv{static_cast<ld>(ls.uv.x), static_cast<ld>(ls.uv.y)};
-                        if (!u_off(ref.invert(vec_cast<ld>(ls.wi), uv), 1e-4L)) ++rep.inverse_uv_off_1e3;
-                        else ++rep.inverse_uv_unresolvable;
-                    }
-                }
-            }
         }
-        if (!do_bias) continue;
-        // (4) unbiasedness against exact values with exact standard errors, (7) the integral of the pdf
-        ++rep.bias_configs;
-        const ld exact[3] = {omega, cosine_weighted_solid_angle(L, p), projected_solid_angle(L, p, nr)};
-        bool gap = false;
-        auto dir_at = [&](ld aa, ld bb, ld& jac) {
-            const vec3<ld> d = (L.ux * (aa + F.x0) + L.uy * (bb + F.y0)) - F.nf * F.h;  // from p, foot-relative
-            const ld dist = length(d);
-            jac = F.h / (dist * dist * dist);  // d omega / dA = cos / d^2
-            return d / dist;
-        };
-        // the integrands peak at the foot of p (width ~h): pre-split the light geometrically there
-        std::vector<ld> xs = graded_breaks(0, L.lx, -F.x0, F.h), ys = graded_breaks(0, L.ly, -F.y0, F.h);
-        // ... and where the receiver's horizon crosses the light's edges, so that a sliver of the
-        // light above the horizon gets cells of its own instead of falling between the nodes
-        {
-            const ld c = dot(L.s - p, nr), ga = dot(L.ux, nr), gb = dot(L.uy, nr);
-            auto add = [](std::vector<ld>& v, ld x, ld hi) {
-                if (std::isfinite(x) && x > 0 && x < hi) v.push_back(x);
-            };
-            if (ga != 0) {
-                add(xs, -c / ga, L.lx);
-                add(xs, -(c + L.ly * gb) / ga, L.lx);
-            }
-            if (gb != 0) {
-                add(ys, -c / gb, L.ly);
-                add(ys, -(c + L.lx * ga) / gb, L.ly);
-            }
-            detail::add_cell_edges(ref, L, xs, ys);  // a stratified mixture's pdf jumps at its cells' edges
-            std::sort(xs.begin(), xs.end());
-            std::sort(ys.begin(), ys.end());
-        }
-        for (int f = 0; f < 3; ++f) {
-            ld sup = 0;  // largest value of f / pdf met by the quadrature: the bound B for Bernstein
-            auto integrand = [&](ld aa, ld bb) -> ld {
-                ld jac;
-                const vec3<ld> w = dir_at(aa, bb, jac);
-                const ld val = f == 0 ? 1 : (f == 1 ? -dot(w, F.nf) : std::max<ld>(0, dot(w, nr)));
-                if (val <= 0) return 0;
-                const ld q = detail::pdf_at(ref, w);
-                if (!(q > 0)) {
-                    gap = true;
-                    return 0;
-                }
-                sup = std::max(sup, val / q);
-                return val * val / q * jac;
-            };
-            const quadrature_result m2 = integrate_rectangle(integrand, xs, ys, 1e-7L, 0, 1500);
-            const bias_verdict v = bias_test(acc[f] / n_uniform, exact[f], m2.value + m2.error, 2 * sup, n_uniform, rho);
-            rep.max_abs_z = std::max(rep.max_abs_z, std::abs(v.z));
-            if (v.flagged) (f == 0 ? rep.bias_flags_solid_angle : f == 1 ? rep.bias_flags_cosine : rep.bias_flags_irradiance)++;
-        }
-        if (gap) ++rep.support_gaps;
-        {
-            auto integrand = [&](ld aa, ld bb) -> ld {
-                ld jac;
-                const vec3<ld> w = dir_at(aa, bb, jac);
-                const ld q = detail::pdf_at(ref, w);
-                return std::isfinite(q) ? q * jac : 0;
-            };
-            const quadrature_result qi = integrate_rectangle(integrand, xs, ys, 1e-9L, 0, 1500);
-            ++rep.integral_tested;
-            const ld err = std::abs(qi.value - 1);
-            const ld tol = 1e-6L + 4 * qi.error;
-            rep.max_integral_error = std::max(rep.max_integral_error, static_cast<double>(err));
-            if (!(err <= tol)) ++rep.integral_off;
-        }
+        if (do_bias) detail::check_bias_and_integral(c, ref, acc, n_uniform, rho, rep);
     }
     return rep;
 }
@@ -522,7 +568,9 @@ inline std::string format_json(const stress_report& r) {
       << ",\"invalid_visible\":" << r.invalid_visible << ",\"pdf_off_1e-2\":" << r.pdf_off_1e2
       << ",\"pdf_off_2x\":" << r.pdf_off_2x << ",\"map_off_1e-3\":" << r.map_off_1e3
       << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"pdf_dir_off_1e-3\":" << r.pdf_dir_off_1e3 << ",\"inverse_tested\":" << r.inverse_tested
-      << ",\"inverse_off_1e-3\":" << r.inverse_off_1e3 << ",\"reference_invalid\":" << r.reference_invalid
+      << ",\"inverse_off_1e-3\":" << r.inverse_off_1e3 << ",\"inverse_uv_tested\":" << r.inverse_uv_tested
+      << ",\"inverse_uv_off_1e-3\":" << r.inverse_uv_off_1e3 << ",\"inverse_uv_unresolvable\":" << r.inverse_uv_unresolvable
+      << ",\"reference_invalid\":" << r.reference_invalid
       << ",\"bias_configs\":" << r.bias_configs << ",\"bias_flags\":{\"solid_angle\":" << r.bias_flags_solid_angle
       << ",\"cosine\":" << r.bias_flags_cosine << ",\"irradiance\":" << r.bias_flags_irradiance << "}"
       << ",\"max_abs_z\":" << r.max_abs_z
