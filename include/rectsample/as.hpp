@@ -265,10 +265,9 @@ struct as_setup {
             using VT = value_traits<T>;
             using W = wide_t<T>;
             // (y0 + y1) / 2 in T would cancel to eps * ly, not small against h at grazing incidence
-            auto w = [](const vec3<T>& q) { return vec3<W>{VT::widen(q.x), VT::widen(q.y), VT::widen(q.z)}; };
-            const vec3<W> d = w(p) - w(light.s);
-            const T xcw = VT::narrow(VT::widen(light.lx * lit<T>(0.5)) - dot(d, w(light.ux)));
-            const T ycw = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, w(light.uy)));
+            const vec3<W> d = widen(p) - widen(light.s);
+            const T xcw = VT::narrow(VT::widen(light.lx * lit<T>(0.5)) - dot(d, widen(light.ux)));
+            const T ycw = VT::narrow(VT::widen(light.ly * lit<T>(0.5)) - dot(d, widen(light.uy)));
             const T cx = sqrt(ycw * ycw + hh), cy = sqrt(xcw * xcw + hh);
             if (prm.near_lines > 0) {
                 const T kn = lit<T>(prm.near_lines);

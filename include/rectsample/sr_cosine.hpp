@@ -17,13 +17,8 @@ namespace detail {
 /// horizon can cut the light; all four weights may be zero) and never divides by zero.
 constexpr long double sr_cos_floor = 0.01L;
 
-/// Sample the linear density proportional to lerp(x, a, b) on [0,1] (Hart et al. 2020, linear warp).
-template <class T> T sample_linear(const T& u, const T& a, const T& b) {
-    const T l = a * a + u * (b * b - a * a);
-    const T x = u * (a + b) / (a + root(vmax(l, lit<T>(0))));
-    return clamp(x, lit<T>(0), lit<T>(one_minus_epsilon<T>()));
-}
-/// The same, in the wide type, unclamped (x in [0, 1]; the caller narrows x and 1 - x).
+/// Sample the linear density proportional to lerp(x, a, b) on [0,1] (Hart et al. 2020, linear
+/// warp), in the wide type, unclamped (x in [0, 1]; the caller narrows x and 1 - x).
 template <class W> W sample_linear_wide(const W& u, const W& a, const W& b) {
     const W zero = W(scalar_t<W>(0));
     const W l = a * a + u * (b * b - a * a);
