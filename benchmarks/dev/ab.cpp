@@ -7,6 +7,7 @@
 #include <rectsample/as.hpp>
 #include <rectsample/sr.hpp>
 #include <rectsample/testing/benchmark.hpp>
+#include <rso/area.hpp>
 #include <rso/as.hpp>
 #include <rso/sr.hpp>
 
@@ -85,6 +86,10 @@ int main(int argc, char** argv) {
     std::vector<row> rows = {
         {"area sample1", sample1<new_types, N::area_sampler>, false, {}},
         {"area pdf", pdf<new_types, N::area_sampler>, true, {}},
+        {"area sample1 (REV)", sample1<old_types, O::area_sampler>, false, {}},
+        {"area sample1 (tree)", sample1<new_types, N::area_sampler>, false, {}},
+        {"area pdf (REV)", pdf<old_types, O::area_sampler>, true, {}},
+        {"area pdf (tree)", pdf<new_types, N::area_sampler>, true, {}},
         {"sr sample1 (REV)", sample1<old_types, O::sr_sampler>, false, {}},
         {"sr sample1 (tree)", sample1<new_types, N::sr_sampler>, false, {}},
         {"sr pdf (REV)", direct_pdf<old_types, O::sr_sampler>, true, {}},
