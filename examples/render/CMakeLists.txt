@@ -25,6 +25,9 @@ endif()
 if(NOT TARGET rectsample::rectsample)
   list(APPEND _rsr_missing "target rectsample::rectsample")
 endif()
+if(NOT TARGET rectsample::testing)
+  list(APPEND _rsr_missing "target rectsample::testing")
+endif()
 if(_rsr_missing)
   string(REPLACE ";" ", " _rsr_missing "${_rsr_missing}")
   message(STATUS "rectsample-render: not built (missing: ${_rsr_missing})")
@@ -50,6 +53,7 @@ add_executable(rectsample-render
   main.cpp
   scene.cpp
   render.cpp
+  embree_scene.cpp
   image_io.cpp)
 target_compile_features(rectsample-render PRIVATE cxx_std_17)
 # Instruction set. The renderer is an example built from source on the machine that runs it:
@@ -74,7 +78,7 @@ if(RSR_RENDER_ARCH)
 endif()
 message(STATUS "rectsample-render: -march=${RSR_RENDER_ARCH}")
 target_link_libraries(rectsample-render PRIVATE
-  rectsample::rectsample TinyGLTF::TinyGLTF embree TBB::tbb OpenImageIO::OpenImageIO)
+  rectsample::rectsample rectsample::testing TinyGLTF::TinyGLTF embree TBB::tbb OpenImageIO::OpenImageIO)
 # the project's warning set (and -Werror when RECTSAMPLE_WERROR), when the top level defines it
 if(TARGET rectsample_warnings)
   target_link_libraries(rectsample-render PRIVATE rectsample_warnings)
