@@ -51,7 +51,13 @@ endforeach()
 
 add_executable(rectsample-render
   main.cpp
+  gltf_load.cpp
+  gltf_read.cpp
+  gltf_materials.cpp
+  gltf_lights.cpp
+  emitters.cpp
   scene.cpp
+  texture.cpp
   render.cpp
   embree_scene.cpp
   image_io.cpp)

@@ -1,8 +1,13 @@
-// rectsample-render: the scene as the renderer sees it, loaded from glTF 2.0.
+// rectsample-render: the scene as the renderer sees it, loaded from glTF 2.0: flattened
+// world-space triangles and their attributes, materials, lights and cameras.
 #pragma once
+
+#include "texture.hpp"
+#include "vec.hpp"
 
 #include <rectsample/rect.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -10,15 +15,6 @@
 #include <vector>
 
 namespace rsr {
-
-using v3 = rectsample::vec3<float>;
-using v2 = rectsample::vec2<float>;
-
-inline v3 mul(const v3& a, const v3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-inline v3 vmin3(const v3& a, const v3& b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
-inline v3 vmax3(const v3& a, const v3& b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
-inline float max_comp(const v3& a) { return std::max(a.x, std::max(a.y, a.z)); }
-inline bool is_black(const v3& a) { return !(a.x > 0.f) && !(a.y > 0.f) && !(a.z > 0.f); }
 
 /// Unit normal (counter-clockwise front) and twice the area of the triangle (a, b, c), in double:
 /// in float the squared cross product overflows for triangles of ~5e9 units and underflows below
@@ -43,25 +39,6 @@ inline double point_distance(const v3& a, const v3& b) {
 /// Any input the renderer refuses: the message names the file part at fault.
 struct scene_error : std::runtime_error {
     using std::runtime_error::runtime_error;
-};
-
-/// How a material samples a texture: the glTF sampler (wrap modes, magnification filter) and
-/// KHR_texture_transform (uv' = M (u, v, 1), M = translation x rotation x scale).
-struct texture_sampler {
-    enum class wrap { repeat, clamp, mirror };
-    wrap wrap_s = wrap::repeat, wrap_t = wrap::repeat;
-    bool nearest = false;                        ///< magFilter NEAREST (else bilinear)
-    float m[6] = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f};  ///< rows (m0 m1 m2), (m3 m4 m5) of the uv transform
-    v2 transform(v2 uv) const { return {m[0] * uv.x + m[1] * uv.y + m[2], m[3] * uv.x + m[4] * uv.y + m[5]}; }
-};
-
-/// Linear RGB texture (texel centres at (i + 1/2) / width), looked up through a sampler.
-struct texture {
-    int width = 0, height = 0;
-    std::vector<float> rgb;    ///< linear, 3 floats per texel, row 0 at v = 0
-    std::vector<float> alpha;  ///< 1 float per texel when the image has an alpha channel, else empty
-    v3 lookup(v2 uv, const texture_sampler& smp = {}) const;
-    float alpha_lookup(v2 uv, const texture_sampler& smp = {}) const;  ///< 1 without an alpha channel
 };
 
 /// glTF pbrMetallicRoughness as the renderer shades it: a Lambertian diffuse of albedo
@@ -119,6 +96,10 @@ struct mesh_emitter {
     /// position within that triangle's share, in [0, 1).
     std::size_t pick(float& u) const;
 };
+
+/// Cell of coordinate c in [0, 1] on a grid of n cells, clamped (as a float: no cast of a value
+/// out of int's range): rect_light's bins of textured triangles.
+inline int grid_cell(float c, int n) { return static_cast<int>(std::max(0.f, std::min(float(n - 1), std::floor(c * float(n))))); }
 
 /// A rectangle light: the library's definition plus its radiance.
 struct rect_light {

@@ -68,7 +68,7 @@ rsr_pair_test(albedo.mirror_nearest_is_not_b "${_rsr_data}/plane_texture_mirror_
               "${_rsr_data}/plane_albedo_b.gltf" close "${_exact}" "${_exact}"
               PASS_REGULAR_EXPRESSION "images differ \\(close\\)")
 
-# --- emissive geometry that is not two triangles (scene.cpp's planar pieces): a subdivided panel
+# --- emissive geometry that is not two triangles (emitters.cpp's planar pieces): a subdivided panel
 #     is plane_emissive.gltf's rectangle light, a box in one primitive its six faces as separate
 #     quads (exact-unoccluded sums the lights it found: a missed one changes the image, as the
 #     last check shows), every face light-sampled correctly, and an L-shaped panel a warning
