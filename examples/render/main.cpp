@@ -25,9 +25,7 @@
 
 namespace {
 
-const char* usage =
-    "usage: rectsample-render SCENE.gltf|SCENE.glb -o OUT.exr [options]\n"
-    "  --method M          area|aa|aa-memo|as|as-progressive|sr|sr-nofix|sr-cos (default area)\n"
+const char* const usage_options =
     "                      exact-unoccluded: unshadowed direct light, analytic (lambert) or by\n"
     "                      quadrature (gltf): the test reference\n"
     "  --spp N             camera samples per pixel, jittered, box filter (default 4)\n"
@@ -44,6 +42,14 @@ const char* usage =
     "  --no-png            do not write OUT.png\n"
     "  --quiet             no warnings, no progress bar\n"
     "  --list-methods      print the method names\n";
+
+/// The usage text, the methods listed from the registry (rectsample/methods.hpp).
+std::string usage_text() {
+    std::string names;
+    for (const auto& n : rsr::methods::all_names()) names += (names.empty() ? "" : "|") + n;
+    return "usage: rectsample-render SCENE.gltf|SCENE.glb -o OUT.exr [options]\n"
+           "  --method M          " + names + " (default area)\n" + usage_options;
+}
 
 struct cli_error : std::runtime_error {
     using std::runtime_error::runtime_error;
@@ -116,7 +122,7 @@ int main(int argc, char** argv) {
                 return argv[1 + ++i];
             };
             if (a == "-h" || a == "--help") {
-                std::fputs(usage, stdout);
+                std::fputs(usage_text().c_str(), stdout);
                 return 0;
             } else if (a == "--list-methods") {
                 for (const auto& n : rsr::methods::all_names()) {
@@ -162,7 +168,7 @@ int main(int argc, char** argv) {
                                 std::to_string(n) + " is not)");
         }
     } catch (const cli_error& e) {
-        std::fprintf(stderr, "rectsample-render: %s\n%s", e.what(), usage);
+        std::fprintf(stderr, "rectsample-render: %s\n%s", e.what(), usage_text().c_str());
         return 2;
     }
 

@@ -3,7 +3,7 @@
 // The methods themselves are rectsample/methods.hpp's entries (sampler, how to build it, how
 // its estimator draws n samples); here each way of drawing fills `draws` with the nx x ny
 // samples and their estimator weights (the estimate is sum over samples of f(sample) * weight).
-// The shading loop (render.cpp) is a template over the method; a method added to the registry
+// The shading loop (integrator.hpp) is a template over the method; a method added to the registry
 // is rendered with no edit here. An unknown name is a clear error, never a silent fallback.
 #pragma once
 
