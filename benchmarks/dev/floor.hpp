@@ -27,11 +27,8 @@ namespace rectsample::bench {
 /// and the record without sanitize: what the map costs without the frame precision glancing
 /// points need.
 template <class T, bool Plain = false>
-class sr_floor_sampler {
+class sr_floor_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     sr_floor_sampler(const rect<T>& light, const vec3<T>& p) : v_(frame(light, p)) {
         using detail::root;
         const T h = v_.f.h, h2 = h * h, x0 = v_.f.x0, x1 = v_.f.x1, y0 = v_.f.y0, y1 = v_.f.y1;
@@ -90,7 +87,7 @@ public:
         }
     }
 
-    mask valid() const { return valid_; }
+    mask_t<T> valid() const { return valid_; }
     /// 1 / Omega where wi hits the light (area's hit test): the textbook pdf by direction.
     T pdf(const vec3<T>& wi) const {
         const detail::plane_hit<T> hit = v_.hit(wi);
@@ -121,11 +118,8 @@ private:
 };
 
 template <class T>
-class as_floor_sampler {
+class as_floor_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     as_floor_sampler(const rect<T>& light, const vec3<T>& p) : v_(light, p) {
         // along as.hpp's default lines (the light's lines nearest to the foot: the same distribution)
         const T h2 = v_.f.h * v_.f.h, zero = lit<T>(0);
@@ -137,7 +131,7 @@ public:
                               theta_, gamma_);
         inv_tg_ = lit<T>(1) / (theta_ * gamma_ * v_.f.h);
     }
-    mask valid() const { return v_.f.valid; }
+    mask_t<T> valid() const { return v_.f.valid; }
 
     light_sample<T> sample(const vec2<T>& u) const {
         const detail::sin_cos<T> scx = detail::sincos_quadrant(u.x * theta_), scy = detail::sincos_quadrant(u.y * gamma_);

@@ -49,11 +49,8 @@ struct aa_sample {
 };
 
 template <class T>
-class aa_sampler {
+class aa_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     aa_sampler(const rect<T>& light, const vec3<T>& p, int n, const aa_params& prm = aa_params::defaults<scalar_t<T>>())
         : aa_sampler(light, p, n, n, prm) {}
 
@@ -74,7 +71,7 @@ public:
             light.lx * light.ly < lit<T>(3.14159265358979323846L) * eps * eps * (xc * xc + yc * yc + v.f.h * v.f.h);
     }
 
-    mask valid() const { return area_.valid() && mask(ok_); }
+    mask_t<T> valid() const { return area_.valid() && mask_t<T>(ok_); }
     int nx() const { return nx_; }
     int ny() const { return ny_; }
 
@@ -86,7 +83,7 @@ public:
         const T b = clamp((fj + xi.y) * dy_, lit<T>(0), v.ly);
         aa_sample<T> r;
         r.ls = area_.at(a, b, {a / v.lx, b / v.ly});
-        r.ls.valid = r.ls.valid && mask(ok_ && i >= 0 && i < nx_ && j >= 0 && j < ny_);
+        r.ls.valid = r.ls.valid && mask_t<T>(ok_ && i >= 0 && i < nx_ && j >= 0 && j < ny_);
         r.ls = detail::sanitize(r.ls);
         // cell centre relative to the foot of p
         const T xc = v.f.x0 + (fi + lit<T>(0.5)) * dx_, yc = v.f.y0 + (fj + lit<T>(0.5)) * dy_;
@@ -113,15 +110,15 @@ public:
     light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return valid_only(area_.invert(wi, uv)); }
 
     /// True where the sec. 3.4 fallback is active (weights = exact area-sampling weights).
-    mask taylor_regime() const { return taylor_; }
+    mask_t<T> taylor_regime() const { return taylor_; }
 
 private:
     light_sample<T> valid_only(light_sample<T> r) const {
-        r.valid = r.valid && mask(ok_);
+        r.valid = r.valid && mask_t<T>(ok_);
         return detail::sanitize(r);
     }
     light_inverse<T> valid_only(light_inverse<T> r) const {
-        r.valid = r.valid && mask(ok_);
+        r.valid = r.valid && mask_t<T>(ok_);
         r.u = select(r.valid, r.u, vec2<T>{lit<T>(0), lit<T>(0)});
         return r;
     }
@@ -131,7 +128,7 @@ private:
     bool ok_;
     bool oblique_ = true;
     T dx_, dy_, cell_area_, k_;
-    mask taylor_;
+    mask_t<T> taylor_;
 };
 
 }  // namespace rectsample

@@ -11,16 +11,13 @@ namespace rectsample {
 
 
 template <class T>
-class area_sampler {
+class area_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     /// Per-shading-point setup (cheap: the light's frame and the height of p).
     RECTSAMPLE_INLINE area_sampler(const rect<T>& light, const vec3<T>& p) : v_(light, p), inv_area_(lit<T>(1) / (light.lx * light.ly)) {}
 
     /// False where no direction can reach the light (p behind a one-sided light, on its plane, bad input).
-    mask valid() const { return v_.f.valid; }
+    mask_t<T> valid() const { return v_.f.valid; }
 
     /// The light seen from p (the frame every sampler shares).
     const detail::rect_view<T>& view() const { return v_; }

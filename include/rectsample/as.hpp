@@ -367,16 +367,13 @@ struct as_setup {
 /// AS, progressive form (memo sec. 3.2, eq. 1): theta ~ U(0, Theta), gamma ~ U(0, Gamma)
 /// independently, mapped to the light along its centre lines.
 template <class T>
-class as_progressive_sampler {
+class as_progressive_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     RECTSAMPLE_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
                                                 const as_params& prm = as_params::defaults<scalar_t<T>>())
         : s_(light, p, prm) {}
 
-    mask valid() const { return s_.v.f.valid; }
+    mask_t<T> valid() const { return s_.v.f.valid; }
     /// The light seen from p (the frame all samplers share).
     const detail::rect_view<T>& view() const { return s_.v; }
 
@@ -412,7 +409,7 @@ public:
         s_.hit_foot(h, wi, x, y);
         const T pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, h.t * k, s_.h_k);
         // every factor is >= 0 on the light: pdf is >= 0, inf or NaN (a NaN compares false)
-        const mask ok = mask_and<mask>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
+        const mask_t<T> ok = mask_and<mask_t<T>>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
         return select<T>(ok, pdf, lit<T>(0));
     }
 
@@ -423,8 +420,8 @@ public:
     light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return invert_at(s_.point_at(wi, uv)); }
 
     /// Which dimensions fell back to uniform (for tests and the study).
-    mask uniform_x() const { return s_.ax.uniform; }
-    mask uniform_y() const { return s_.ay.uniform; }
+    mask_t<T> uniform_x() const { return s_.ax.uniform; }
+    mask_t<T> uniform_y() const { return s_.ay.uniform; }
 
 private:
     RECTSAMPLE_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full)
@@ -446,10 +443,8 @@ private:
 /// AS, stratified form (memo sec. 3.2, Algorithm 1): nx x ny equiangular cells, one jitter,
 /// uniform in area, in each.
 template <class T>
-class as_sampler {
+class as_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
     /// sample_all marches edges into buffers of this many cells per side; beyond, it computes
     /// every cell's edges directly.
     static constexpr int max_march = 64;
@@ -464,7 +459,7 @@ public:
           weight_(lit<T>(1) / lit<T>(static_cast<long double>(nx_) * static_cast<long double>(ny_))),
           ok_(nx > 0 && ny > 0) {}
 
-    mask valid() const { return s_.v.f.valid && mask(ok_); }
+    mask_t<T> valid() const { return s_.v.f.valid && mask_t<T>(ok_); }
     int nx() const { return nx_; }
     int ny() const { return ny_; }
 
@@ -505,7 +500,7 @@ public:
             wy[idx(j)] = detail::as_width(s_.ay, ey[idx(j)], ey[idx(j + 1)], eb[idx(j)], eb[idx(j + 1)]);
             cy[idx(j)] = lit<T>(1) / (wy[idx(j)] * nty_);
         }
-        const mask ok = valid();
+        const mask_t<T> ok = valid();
         for (int i = 0; i < nx_; ++i) {
             const cell cx{ex[idx(i)], ea[idx(i)],
                           detail::as_width(s_.ax, ex[idx(i)], ex[idx(i + 1)], ea[idx(i)], ea[idx(i + 1)])};
@@ -534,8 +529,8 @@ public:
     /// The u of the point with rectangle parameters uv seen along wi (as_progressive_sampler::invert(wi, uv)).
     light_inverse<T> invert(const vec3<T>& wi, const vec2<T>& uv) const { return invert_at(s_.point_at(wi, uv)); }
 
-    mask uniform_x() const { return s_.ax.uniform; }
-    mask uniform_y() const { return s_.ay.uniform; }
+    mask_t<T> uniform_x() const { return s_.ax.uniform; }
+    mask_t<T> uniform_y() const { return s_.ay.uniform; }
 
 private:
     static std::vector<T> edges(const detail::as_axis<T>& A, int n) {
@@ -575,13 +570,13 @@ private:
     light_sample<T> cell_sample(const T& i, const T& j, const vec2<T>& xi) const {
         const cell cx = edges(s_.ax, i, ntx_), cy = edges(s_.ay, j, nty_);
         const T k = lit<T>(1) / ((cx.w * ntx_) * (cy.w * nty_));
-        const mask ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
+        const mask_t<T> ok = valid() && i >= lit<T>(0) && i < ntx_ && j >= lit<T>(0) && j < nty_;
         return finish(cx, cy, xi, k, ok);
     }
 
     /// The point at jitter xi in the cell; pdf = d^3 / (h Lx Ly N) = (d^2 k) (d / h) with
     /// k = 1 / (Lx Ly N): dimensionless factors (d^3 alone overflows float ~1e13 away).
-    light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask& ok) const {
+    light_sample<T> finish(const cell& cx, const cell& cy, const vec2<T>& xi, const T& k, const mask_t<T>& ok) const {
         const T x = clamp(cx.x + xi.x * cx.w, s_.ax.x0, s_.ax.x1),
                 y = clamp(cy.x + xi.y * cy.w, s_.ay.x0, s_.ay.x1);
         const T a = clamp(cx.a + xi.x * cx.w, lit<T>(0), s_.ax.len),

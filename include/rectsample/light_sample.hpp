@@ -17,6 +17,13 @@ struct light_sample {
     mask_t<T> valid;    ///< false: no contribution (behind a one-sided light, degenerate input, ...)
 };
 
+/// The member types of every sampler (the shape of docs/api.md): its scalar and mask types.
+template <class T>
+struct sampler_shape {
+    using scalar = T;
+    using mask = mask_t<T>;
+};
+
 /// Result of invert(direction): the u in [0,1)^2 that sample() maps to that direction.
 template <class T>
 struct light_inverse {

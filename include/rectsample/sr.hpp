@@ -252,11 +252,8 @@ RECTSAMPLE_INLINE mask_t<T> sr_inside_direction(const rect_view<T>& v, const mas
 }  // namespace detail
 
 template <class T>
-class sr_sampler {
+class sr_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     /// Per-shading-point setup: frame, corner distances, Omega and the half angles e0/2, e1/2, B.
     RECTSAMPLE_INLINE sr_sampler(const rect<T>& light, const vec3<T>& p, const sr_params& prm = sr_params::defaults<scalar_t<T>>())
         : sr_sampler(light, p, prm, true) {}
@@ -413,13 +410,13 @@ public:
         y0_unmirrored_ = bcast<T>(o.y0_unmirrored_), tol_x_ = bcast<T>(o.tol_x_), tol_y_ = bcast<T>(o.tol_y_);
     }
 
-    mask valid() const { return valid_; }
+    mask_t<T> valid() const { return valid_; }
     /// The light seen from p (frame shared with the other samplers; used by sr_cosine.hpp).
     const detail::rect_view<T>& view() const { return v_; }
     T solid_angle() const { return select<T>(valid_, omega_, lit<T>(0)); }
     /// Which regime each lane is in (for tests and the stress tool): sec. 3.4 fallback, sec. 3.3 fix.
-    mask taylor_regime() const { return taylor_; }
-    mask identity_regime() const { return identity_; }
+    mask_t<T> taylor_regime() const { return taylor_; }
+    mask_t<T> identity_regime() const { return identity_; }
 
     /// Urena et al. 2013 (first component, eqs. 6-8 as cited by the memo, in half-angle form), or the
     /// memo's fallbacks; pdf with respect to solid angle, the exact density of the map used.

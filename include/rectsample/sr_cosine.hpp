@@ -32,11 +32,8 @@ template <class T> T invert_linear(const T& x, const T& a, const T& b) {
 }  // namespace detail
 
 template <class T>
-class sr_cos_sampler {
+class sr_cos_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     /// Setup: the SR setup, and the receiver's clamped cosines towards the four corners.
     sr_cos_sampler(const rect<T>& light, const vec3<T>& p, const vec3<T>& receiver_normal,
                    const sr_params& prm = sr_params::defaults<scalar_t<T>>())
@@ -61,7 +58,7 @@ public:
         valid_ = sr_.valid() && nok;
     }
 
-    mask valid() const { return valid_; }
+    mask_t<T> valid() const { return valid_; }
     T solid_angle() const { return sr_.solid_angle(); }
 
     /// Bilinear warp (Hart et al. 2020: v from the marginal, then u given v), then SR.

@@ -13,11 +13,8 @@
 namespace rectsample {
 
 template <class T>
-class sr_textbook_sampler {
+class sr_textbook_sampler : public sampler_shape<T> {
 public:
-    using scalar = T;
-    using mask = mask_t<T>;
-
     /// Per-shading-point setup: Algorithm 1's normals n0..n3, angles g0..g3, k and S.
     sr_textbook_sampler(const rect<T>& light, const vec3<T>& p) : v_(light, p) {
         const T z0 = -v_.f.h, y0 = v_.f.y0, y1 = v_.f.y1, x0 = v_.f.x0, x1 = v_.f.x1;
@@ -36,12 +33,12 @@ public:
         valid_ = v_.f.valid && S_ > lit<T>(0);
     }
 
-    mask valid() const { return valid_; }
+    mask_t<T> valid() const { return valid_; }
     /// The solid angle S of Algorithm 1 (0 where invalid).
     T solid_angle() const { return select<T>(valid_, S_, lit<T>(0)); }
     /// The textbook map has no fallback regimes.
-    mask taylor_regime() const { return mask(false); }
-    mask identity_regime() const { return mask(false); }
+    mask_t<T> taylor_regime() const { return mask_t<T>(false); }
+    mask_t<T> identity_regime() const { return mask_t<T>(false); }
 
     /// Algorithm 1: u -> direction; pdf with respect to solid angle, 1 / S.
     light_sample<T> sample(const vec2<T>& u) const {

@@ -36,30 +36,37 @@ struct blend_mask {
 };
 
 #ifdef RECTSAMPLE_HAS_SSE_BLEND
-template <>
-struct blend_mask<float> {
-    __m128 m;
-    static blend_mask less(float a, float b) { return {_mm_cmplt_ss(_mm_set_ss(a), _mm_set_ss(b))}; }
-    static blend_mask less_equal(float a, float b) { return {_mm_cmple_ss(_mm_set_ss(a), _mm_set_ss(b))}; }
-    float operator()(float a, float b) const {
+/// The SSE register that holds one S in its low lane.
+template <class S> struct sse_lane;
+template <> struct sse_lane<float> { using type = __m128; };
+template <> struct sse_lane<double> { using type = __m128d; };
+
+/// float and double: the comparison and the blend in the low lane of an SSE register.
+template <class S>
+struct blend_mask<S, std::enable_if_t<std::is_same<S, float>::value || std::is_same<S, double>::value>> {
+    static constexpr bool single = std::is_same<S, float>::value;
+    using reg = typename sse_lane<S>::type;
+    reg m;
+    static blend_mask less(S a, S b) {
+        if constexpr (single) return {_mm_cmplt_ss(set(a), set(b))};
+        else return {_mm_cmplt_sd(set(a), set(b))};
+    }
+    static blend_mask less_equal(S a, S b) {
+        if constexpr (single) return {_mm_cmple_ss(set(a), set(b))};
+        else return {_mm_cmple_sd(set(a), set(b))};
+    }
+    S operator()(S a, S b) const {  ///< m ? a : b
 #if defined(__SSE4_1__)
-        return _mm_cvtss_f32(_mm_blendv_ps(_mm_set_ss(b), _mm_set_ss(a), m));
+        if constexpr (single) return _mm_cvtss_f32(_mm_blendv_ps(set(b), set(a), m));
+        else return _mm_cvtsd_f64(_mm_blendv_pd(set(b), set(a), m));
 #else
-        return _mm_cvtss_f32(_mm_or_ps(_mm_and_ps(m, _mm_set_ss(a)), _mm_andnot_ps(m, _mm_set_ss(b))));
+        if constexpr (single) return _mm_cvtss_f32(_mm_or_ps(_mm_and_ps(m, set(a)), _mm_andnot_ps(m, set(b))));
+        else return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, set(a)), _mm_andnot_pd(m, set(b))));
 #endif
     }
-};
-template <>
-struct blend_mask<double> {
-    __m128d m;
-    static blend_mask less(double a, double b) { return {_mm_cmplt_sd(_mm_set_sd(a), _mm_set_sd(b))}; }
-    static blend_mask less_equal(double a, double b) { return {_mm_cmple_sd(_mm_set_sd(a), _mm_set_sd(b))}; }
-    double operator()(double a, double b) const {
-#if defined(__SSE4_1__)
-        return _mm_cvtsd_f64(_mm_blendv_pd(_mm_set_sd(b), _mm_set_sd(a), m));
-#else
-        return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, _mm_set_sd(a)), _mm_andnot_pd(m, _mm_set_sd(b))));
-#endif
+    static reg set(S a) {
+        if constexpr (single) return _mm_set_ss(a);
+        else return _mm_set_sd(a);
     }
 };
 #endif

@@ -1,77 +1,18 @@
-// rectsample/detail/pack8.hpp - eight floats in an AVX register, as a scalar type for value_traits.
+// rectsample/detail/pack8.hpp - eight float lanes in an AVX register (pack.hpp's fpack<8>), and
+// what is particular to eight lanes: loading u pairs, storing sample records, the exponent bits.
 //
 // Internal, the AVX2 sibling of pack4.hpp: when the user's build targets AVX2 (e.g.
 // -march=x86-64-v3), the batch entry points (sr.hpp's sample(u*, out*, n)) run the same
 // templated code on eight samples at once. Nothing here is used otherwise.
 #pragma once
 
-#include "../value.hpp"
 #include "pack4.hpp"
 
-#include <cmath>
-
 #if defined(__AVX2__)
-#include <immintrin.h>
 #define RECTSAMPLE_HAS_PACK8 1
 
 namespace rectsample {
 namespace detail {
-
-struct mask8 {
-    __m256 m;
-    mask8() = default;  // uninitialised, like bool: no zeroing stores in the hot loops
-    explicit mask8(__m256 v) : m(v) {}
-    explicit mask8(bool b) : m(_mm256_castsi256_ps(_mm256_set1_epi32(b ? -1 : 0))) {}
-    friend mask8 operator&&(const mask8& a, const mask8& b) { return mask8(_mm256_and_ps(a.m, b.m)); }
-    friend mask8 operator||(const mask8& a, const mask8& b) { return mask8(_mm256_or_ps(a.m, b.m)); }
-    friend mask8 operator!(const mask8& a) { return mask8(_mm256_xor_ps(a.m, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))); }
-    bool operator[](int i) const { return ((_mm256_movemask_ps(m) >> i) & 1) != 0; }
-    int bits() const { return _mm256_movemask_ps(m); }
-};
-
-struct f8 {
-    __m256 v;
-    f8() = default;  // uninitialised, like float: no zeroing stores in the hot loops
-    f8(float x) : v(_mm256_set1_ps(x)) {}  // NOLINT: broadcast, like a scalar
-    explicit f8(__m256 x) : v(x) {}
-    static f8 load(const float* p) { return f8(_mm256_loadu_ps(p)); }
-    void store(float* p) const { _mm256_storeu_ps(p, v); }
-    float operator[](int i) const {
-        alignas(32) float t[8];
-        _mm256_store_ps(t, v);
-        return t[i];
-    }
-    friend f8 operator+(const f8& a, const f8& b) { return f8(_mm256_add_ps(a.v, b.v)); }
-    friend f8 operator-(const f8& a, const f8& b) { return f8(_mm256_sub_ps(a.v, b.v)); }
-    friend f8 operator*(const f8& a, const f8& b) { return f8(_mm256_mul_ps(a.v, b.v)); }
-    friend f8 operator/(const f8& a, const f8& b) { return f8(_mm256_div_ps(a.v, b.v)); }
-    friend f8 operator-(const f8& a) { return f8(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))); }
-    friend mask8 operator<(const f8& a, const f8& b) { return mask8(_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)); }
-    friend mask8 operator>(const f8& a, const f8& b) { return mask8(_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)); }
-    friend mask8 operator<=(const f8& a, const f8& b) { return mask8(_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)); }
-    friend mask8 operator>=(const f8& a, const f8& b) { return mask8(_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)); }
-    friend mask8 operator==(const f8& a, const f8& b) { return mask8(_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)); }
-    // value.hpp's vmin, vmax and clamp in one instruction each, same results (NaN included):
-    // vmin(a, b) = b < a ? b : a = min(b, a), vmax(a, b) = a < b ? b : a = max(b, a). Hidden
-    // friends (found by ADL only), so that they hide nothing for scalar calls.
-    friend f8 vmin(const f8& a, const f8& b) { return f8(_mm256_min_ps(b.v, a.v)); }
-    friend f8 vmax(const f8& a, const f8& b) { return f8(_mm256_max_ps(b.v, a.v)); }
-    friend f8 clamp(const f8& x, const f8& lo, const f8& hi) { return f8(_mm256_min_ps(_mm256_max_ps(x.v, lo.v), hi.v)); }
-    friend f8 sqrt(const f8& a) { return f8(_mm256_sqrt_ps(a.v)); }
-    friend f8 abs(const f8& a) { return f8(_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)); }
-    friend mask8 isfinite(const f8& a) {  // x * 0 is 0 unless x is NaN or infinite
-        return mask8(_mm256_cmp_ps(_mm256_mul_ps(a.v, _mm256_setzero_ps()), _mm256_setzero_ps(), _CMP_EQ_OQ));
-    }
-    template <class F> friend f8 lanewise(const f8& a, F&& f) {
-        alignas(32) float t[8];
-        _mm256_store_ps(t, a.v);
-        for (float& x : t) x = f(x);
-        return f8(_mm256_load_ps(t));
-    }
-    friend f8 sin(const f8& a) { return lanewise(a, [](float x) { return std::sin(x); }); }
-    friend f8 cos(const f8& a) { return lanewise(a, [](float x) { return std::cos(x); }); }
-    friend f8 acos(const f8& a) { return lanewise(a, [](float x) { return std::acos(x); }); }
-};
 
 /// Eight (u.x, u.y) pairs as two packets (pack4.hpp's load_pairs, twice).
 inline void load_pairs(const float* p, f8& x, f8& y) {
@@ -101,21 +42,5 @@ inline f8 inverse_power_of_two(const f8& m) {
 }
 
 }  // namespace detail
-
-template <>
-struct value_traits<detail::f8> {
-    using scalar = float;
-    using mask = detail::mask8;
-    using wide = detail::f8;
-    static constexpr std::size_t width = 8;
-    static detail::f8 select(const mask& m, const detail::f8& a, const detail::f8& b) {
-        return detail::f8(_mm256_blendv_ps(b.v, a.v, m.m));
-    }
-    static bool any(const mask& m) { return _mm256_movemask_ps(m.m) != 0; }
-    static bool all(const mask& m) { return _mm256_movemask_ps(m.m) == 0xff; }
-    static wide widen(const detail::f8& v) { return v; }
-    static detail::f8 narrow(const wide& v) { return v; }
-};
-
 }  // namespace rectsample
 #endif
