@@ -82,9 +82,7 @@ public:
         const T a = clamp((fi + xi.x) * dx_, lit<T>(0), v.lx);
         const T b = clamp((fj + xi.y) * dy_, lit<T>(0), v.ly);
         aa_sample<T> r;
-        r.ls = area_.at(a, b, {a / v.lx, b / v.ly});
-        r.ls.valid = r.ls.valid && mask_t<T>(ok_ && i >= 0 && i < nx_ && j >= 0 && j < ny_);
-        r.ls = detail::sanitize(r.ls);
+        r.ls = valid_only(area_.at(a, b, {a / v.lx, b / v.ly}), i >= 0 && i < nx_ && j >= 0 && j < ny_);
         // cell centre relative to the foot of p
         const T xc = v.f.x0 + (fi + lit<T>(0.5)) * dx_, yc = v.f.y0 + (fj + lit<T>(0.5)) * dy_;
         const T dc2 = xc * xc + yc * yc + v.f.h * v.f.h;
@@ -113,8 +111,9 @@ public:
     mask_t<T> taylor_regime() const { return taylor_; }
 
 private:
-    light_sample<T> valid_only(light_sample<T> r) const {
-        r.valid = r.valid && mask_t<T>(ok_);
+    /// An area sample, invalid where the grid is (or the cell is outside it).
+    light_sample<T> valid_only(light_sample<T> r, bool in_grid = true) const {
+        r.valid = r.valid && mask_t<T>(ok_ && in_grid);
         return detail::sanitize(r);
     }
     light_inverse<T> valid_only(light_inverse<T> r) const {
