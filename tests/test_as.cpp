@@ -444,8 +444,13 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
             put(rv.ux, l, sc[l].light.ux);
             put(rv.uy, l, sc[l].light.uy);
             put(rv.n, l, sc[l].light.n);
+            put(rv.ux_lo, l, sc[l].light.ux_lo);  // the frame's residuals (docs/api.md, "The light")
+            put(rv.uy_lo, l, sc[l].light.uy_lo);
+            put(rv.n_lo, l, sc[l].light.n_lo);
             rv.lx[l] = sc[l].light.lx;
             rv.ly[l] = sc[l].light.ly;
+            rv.lx_lo[l] = sc[l].light.lx_lo;
+            rv.ly_lo[l] = sc[l].light.ly_lo;
             put(pv, l, sc[l].p);
         }
         const as_progressive_sampler<V> SV(rv, pv);

@@ -9,6 +9,8 @@
 #include <rectsample/testing/stress_bank.hpp>
 
 #include <iostream>
+#include <limits>
+#include <utility>
 #include <set>
 #include <string>
 
@@ -47,6 +49,42 @@ TEST_CASE("registry: every entry samples, and its pdf by direction is the sample
         ++entries;
     });
     std::cout << "[registry] " << entries << " entries, " << samples << " samples checked\n";
+}
+
+// docs/api.md: u outside [0, 1)^2 is clamped onto it (NaN to 0) by every sampler: a valid
+// sample on the light, the one of the clamped u.
+TEST_CASE("registry: every entry clamps u outside [0, 1)^2 onto it", "[registry]") {
+    const rect<float> light = make_rect<float>({-0.5f, -0.5f, 1}, {0, 1, 0}, {1, 0, 0}).value;  // emits down
+    const vec3<float> p{0.2f, -0.1f, 0}, n{0, 0, 1};
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const float top = one_minus_epsilon<float>();
+    // (outside, clamped) pairs for one coordinate; the other stays at 0.4
+    const std::pair<float, float> cases[] = {{-0.5f, 0.f}, {-inf, 0.f}, {nan, 0.f}, {1.f, top}, {1.5f, top}, {inf, top}};
+    int checked = 0;
+    methods::for_each([&](auto m) {
+        using M = decltype(m);
+        INFO(M::name);
+        const auto s = M::template make<float>(light, p, n, 4, 4);
+        for (const auto& c : cases)
+            for (int axis = 0; axis < 2; ++axis) {
+                const vec2<float> u = axis ? vec2<float>{0.4f, c.first} : vec2<float>{c.first, 0.4f};
+                const vec2<float> uc = axis ? vec2<float>{0.4f, c.second} : vec2<float>{c.second, 0.4f};
+                INFO("u = (" << u.x << ", " << u.y << ")");
+                const light_sample<float> a = s.sample(u), b = s.sample(uc);
+                REQUIRE(a.valid);
+                REQUIRE(b.valid);
+                // on the light (the frame: z = 1, |x|, |y| <= 0.5)
+                REQUIRE(std::abs(a.point.z - 1) <= 1e-6f);
+                REQUIRE(std::abs(a.point.x) <= 0.5f + 1e-6f);
+                REQUIRE(std::abs(a.point.y) <= 0.5f + 1e-6f);
+                REQUIRE(a.point.x == Approx(b.point.x).margin(1e-6));
+                REQUIRE(a.point.y == Approx(b.point.y).margin(1e-6));
+                REQUIRE(a.pdf == Approx(b.pdf).epsilon(1e-5));
+                ++checked;
+            }
+    });
+    std::cout << "[registry] u outside [0,1)^2: " << checked << " samples clamped\n";
+    REQUIRE(checked >= 8 * 12);
 }
 
 TEST_CASE("registry: uses_normal says whether make() reads the receiver's normal", "[registry]") {

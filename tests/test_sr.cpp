@@ -517,6 +517,11 @@ TEST_CASE("sr: native_simd<float> lanes equal the scalar sampler, lanes in diffe
             set(lp.uy.x, i, lf.uy.x), set(lp.uy.y, i, lf.uy.y), set(lp.uy.z, i, lf.uy.z);
             set(lp.n.x, i, lf.n.x), set(lp.n.y, i, lf.n.y), set(lp.n.z, i, lf.n.z);
             set(lp.lx, i, lf.lx), set(lp.ly, i, lf.ly);
+            // the frame's residuals (docs/api.md, "The light")
+            set(lp.ux_lo.x, i, lf.ux_lo.x), set(lp.ux_lo.y, i, lf.ux_lo.y), set(lp.ux_lo.z, i, lf.ux_lo.z);
+            set(lp.uy_lo.x, i, lf.uy_lo.x), set(lp.uy_lo.y, i, lf.uy_lo.y), set(lp.uy_lo.z, i, lf.uy_lo.z);
+            set(lp.n_lo.x, i, lf.n_lo.x), set(lp.n_lo.y, i, lf.n_lo.y), set(lp.n_lo.z, i, lf.n_lo.z);
+            set(lp.lx_lo, i, lf.lx_lo), set(lp.ly_lo, i, lf.ly_lo);
             set(pp.x, i, pf.x), set(pp.y, i, pf.y), set(pp.z, i, pf.z);
             us[i] = {static_cast<float>(r.U(0, 1)), static_cast<float>(r.U(0, 1))};
             set(up.x, i, us[i].x), set(up.y, i, us[i].y);

@@ -14,7 +14,7 @@
 namespace {
 void usage(std::FILE* out) {
     std::fprintf(out,
-                 "usage: rectsample-stress [--method M] [--precision float|double] [--category C|all|extended]\n"
+                 "usage: rectsample-stress [--method M] [--precision float|double] [--category C|all|extended|precision]\n"
                  "                         [--count N] [--samples-per-config K] [--bias-configs B] [--seed S]\n"
                  "                         [--axis-aligned] [--json] | --list-methods\n"
                  "  M: ");
@@ -22,6 +22,7 @@ void usage(std::FILE* out) {
     std::fprintf(out,
                  "\n  C: typical glancing-outside glancing-over tiny huge (all: these five, the stress bank)\n"
                  "     elongated near-edge far far-grazing mixed (extended: these five, beyond the bank)\n"
+                 "     over-interior vast (precision: these two, where the inputs' rounding decides)\n"
                  "  N: samples per category (default 1000000), drawn K per configuration (default 500)\n"
                  "  --axis-aligned: every light in a plane z = const with edges along x and y (an exact frame)\n");
 }
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
     std::vector<category> cats;
     if (cat == "all") cats.assign(all_categories.begin(), all_categories.end());
     else if (cat == "extended") cats.assign(extended_categories.begin(), extended_categories.end());
+    else if (cat == "precision") cats.assign(precision_categories.begin(), precision_categories.end());
     else {
         category c;
         if (!parse_category(cat, c)) { std::fprintf(stderr, "rectsample-stress: unknown category %s\n", cat.c_str()); return 2; }

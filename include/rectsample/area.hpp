@@ -23,7 +23,12 @@ public:
     const detail::rect_view<T>& view() const { return v_; }
 
     /// Uniform point on the light; pdf with respect to solid angle: d^3 / (h * A) = d^2 / (cos theta' * A).
-    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const { return at(u.x * v_.lx, u.y * v_.ly, u); }
+    /// u outside [0, 1]^2 is clamped onto it (NaN to 0), as by every sampler (docs/api.md).
+    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const {
+        const T zero = lit<T>(0), one = lit<T>(1);
+        const vec2<T> uc{clamp(u.x, zero, one), clamp(u.y, zero, one)};
+        return at(uc.x * v_.lx, uc.y * v_.ly, uc);
+    }
 
     /// The sample at the point with corner-relative coordinates (a, b) = (uv.x lx, uv.y ly).
     RECTSAMPLE_INLINE light_sample<T> at(const T& a, const T& b, const vec2<T>& uv) const {

@@ -2,7 +2,10 @@
 //
 // A rect<T> is the *definition* of the light: the set
 //   { s + a*ux + b*uy : 0 <= a <= lx, 0 <= b <= ly }
-// with the stored orthonormal frame (ux, uy, n). One-sided lights emit on the +n side.
+// with the orthonormal frame (ux, uy, n) make_rect computes in the wide type (double for
+// float) from the corner and edges the user passed, stored as T plus the residuals T could not
+// hold (ux + ux_lo, ...): heights and foot coordinates are those of the light the user passed,
+// not of its rounded frame (docs/api.md, "The light"). One-sided lights emit on the +n side.
 // Builders validate their input and say why they refuse it; samplers built on an
 // invalid (zero) rect return invalid samples with pdf 0.
 #pragma once
@@ -10,6 +13,7 @@
 #include "vec.hpp"
 
 #include <cstdint>
+#include <type_traits>
 
 namespace rectsample {
 
@@ -35,6 +39,11 @@ struct rect {
     vec3<T> ux, uy;  ///< unit edge directions (exactly orthogonal frame with n)
     vec3<T> n;       ///< unit normal, cross(ux, uy); emits along +n when one-sided
     T lx{}, ly{};    ///< edge lengths
+    /// What T could not hold of the frame computed in the wide type (ux + ux_lo is the unit edge
+    /// to ~2^-48 for float input; zero where T is the wide type, double): every setup adds them
+    /// in the wide type.
+    vec3<T> ux_lo{}, uy_lo{}, n_lo{};
+    T lx_lo{}, ly_lo{};
     bool two_sided = false;
 
     T area() const { return lx * ly; }
@@ -71,6 +80,26 @@ template <class T> rect_result<T> refused(rect_status why) {
     rect_result<T> r;
     r.status = why;
     return r;
+}
+/// v as hi + lo in T: hi holds v's leading digits, lo the rest rounded to T (zero where T is W).
+/// For float from double, hi is Veltkamp's split (53 - 29 = 24 leading bits, exactly a float),
+/// computed in double: no float -> double round trip, which GCC 12.2's SLP vectoriser (-O2)
+/// wrongly folds back to v (a residual of 0).
+template <class T, class W> void split(const W& v, T& hi, T& lo) {
+    if constexpr (std::is_same<T, float>::value && std::is_same<W, double>::value) {
+        const double c = v * 536870913.0;  // 2^29 + 1
+        const double h = c - (c - v);
+        hi = static_cast<float>(h);  // exact
+        lo = static_cast<float>(v - h);
+    } else {
+        hi = static_cast<T>(v);
+        lo = static_cast<T>(v - static_cast<W>(hi));
+    }
+}
+template <class T, class W> void split(const vec3<W>& v, vec3<T>& hi, vec3<T>& lo) {
+    split(v.x, hi.x, lo.x);
+    split(v.y, hi.y, lo.y);
+    split(v.z, hi.z, lo.z);
 }
 /// |v| without squaring v itself (its squares underflow or overflow for vectors far from unit
 /// length): v divided by its largest component first. 0 for a zero vector; not finite when v is not.
@@ -109,11 +138,11 @@ rect_result<T> make_rect(const vec3<T>& corner, const vec3<T>& edge_x, const vec
     const vec3<W> n = normalize(cross(ux, uy0));
     const vec3<W> uy = cross(n, ux);  // exactly orthogonal frame
     r.value.s = corner;
-    r.value.ux = vec_cast<T>(ux);
-    r.value.uy = vec_cast<T>(uy);
-    r.value.n = vec_cast<T>(n);
-    r.value.lx = static_cast<T>(lx);
-    r.value.ly = static_cast<T>(dot(ey, uy));
+    detail::split(ux, r.value.ux, r.value.ux_lo);
+    detail::split(uy, r.value.uy, r.value.uy_lo);
+    detail::split(n, r.value.n, r.value.n_lo);
+    detail::split(lx, r.value.lx, r.value.lx_lo);
+    detail::split(dot(ey, uy), r.value.ly, r.value.ly_lo);
     r.value.two_sided = sides == sidedness::two_sided;
     r.status = rect_status::ok;
     return r;
@@ -161,17 +190,44 @@ rect_result<T> make_rect_from_corners(const vec3<T>& p0, const vec3<T>& p1, cons
     return make_rect(p0, vec_cast<T>(ex), vec_cast<T>(ey), sides, tolerance);
 }
 
+namespace detail {
+/// A frame value hi + lo of T in U: merged where U is wider, split where it is narrower, copied
+/// (a packet of T's lanes) where it has T's precision.
+template <class U, class T> void cast_frame(const T& hi, const T& lo, U& ohi, U& olo) {
+    using SU = scalar_t<U>;
+    using ST = scalar_t<T>;
+    constexpr int du = std::numeric_limits<SU>::digits, dt = std::numeric_limits<ST>::digits;
+    if constexpr (du > dt) {
+        ohi = U(hi) + U(lo);
+        olo = U(SU(0));
+    } else if constexpr (du == dt) {
+        ohi = U(hi);
+        olo = U(lo);
+    } else {
+        const SU h = static_cast<SU>(hi);
+        ohi = U(h);
+        olo = U(static_cast<SU>((hi - static_cast<T>(h)) + lo));
+    }
+}
+template <class U, class T> void cast_frame(const vec3<T>& hi, const vec3<T>& lo, vec3<U>& ohi, vec3<U>& olo) {
+    cast_frame(hi.x, lo.x, ohi.x, olo.x);
+    cast_frame(hi.y, lo.y, ohi.y, olo.y);
+    cast_frame(hi.z, lo.z, ohi.z, olo.z);
+}
+}  // namespace detail
+
 /// The same light in another scalar type (e.g. long double for references, or a packet
-/// type whose lanes all see this light). Copies the stored frame; nothing is recomputed.
+/// type whose lanes all see this light). Nothing is recomputed: the frame and its residuals
+/// are merged into a wider type, split for a narrower one, copied for a packet of T.
 template <class U, class T>
 rect<U> rect_cast(const rect<T>& r) {
     rect<U> o;
     o.s = vec_cast<U>(r.s);
-    o.ux = vec_cast<U>(r.ux);
-    o.uy = vec_cast<U>(r.uy);
-    o.n = vec_cast<U>(r.n);
-    o.lx = U(r.lx);
-    o.ly = U(r.ly);
+    detail::cast_frame(r.ux, r.ux_lo, o.ux, o.ux_lo);
+    detail::cast_frame(r.uy, r.uy_lo, o.uy, o.uy_lo);
+    detail::cast_frame(r.n, r.n_lo, o.n, o.n_lo);
+    detail::cast_frame(r.lx, r.lx_lo, o.lx, o.lx_lo);
+    detail::cast_frame(r.ly, r.ly_lo, o.ly, o.ly_lo);
     o.two_sided = r.two_sided;
     return o;
 }

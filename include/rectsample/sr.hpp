@@ -210,6 +210,31 @@ template <class T> RECTSAMPLE_INLINE sin_cos<T> rect_half_angle(const T& xa, con
         regroup_near_edges(xa, xb, y0, y1, h2, ra0, ra1, rb0, rb1, my, mx, D1, D2);
     return {N * (D1 + D2), D1 * D2 - N * N};  // tan(Omega/2) = s/c (not normalised)
 }
+/// Omega / 2 for a foot over the light (xa <= 0 <= xb, y0 <= 0 <= y1), as (sin, cos) up to a
+/// common positive factor: the sum of the four quadrants' solid angles about the foot,
+/// atan(|x y| / (h r)) each, whose half angles are the arguments of (D_x B_y + h r) + i |x y|
+/// (D_x = sqrt(x^2 + h^2), B_y = sqrt(y^2 + h^2): D_x^2 B_y^2 = h^2 r^2 + x^2 y^2), multiplied.
+/// Every part is a sum of positive terms, where the merged VOS splits the light along its
+/// diagonal a0-b1 and cancels near it (error ~ eps d / h, tan(Omega/2) of two terms ~ d^3).
+/// The result has magnitude ~1 (not the VOS pair's common factor: the caller normalises).
+template <class T>
+RECTSAMPLE_INLINE sin_cos<T> over_half_angle(const T& xa, const T& xb, const T& y0, const T& y1, const T& h, const T& D0,
+                                             const T& D1, const T& B0, const T& B1, const T& ra0, const T& ra1,
+                                             const T& rb0, const T& rb1) {
+    const auto quadrant = [&](const T& D, const T& B, const T& x, const T& y, const T& r) {
+        return sin_cos<T>{abs(x * y), D * B + h * r};
+    };
+    const auto mul = [](const sin_cos<T>& a, const sin_cos<T>& b) { return sc_add(a, b); };  // (c + i s) products
+    // each pair brought to magnitude ~1 by a power of two (exact): the product of all four has
+    // degree 8, its squared magnitude degree 16, beyond float's range for lengths ~2^8
+    const auto unit = [](const sin_cos<T>& z) {
+        const T k = inverse_power_of_two(vmax(abs(z.s), abs(z.c)));
+        return sin_cos<T>{z.s * k, z.c * k};
+    };
+    const sin_cos<T> left = unit(mul(quadrant(D0, B0, xa, y0, ra0), quadrant(D0, B1, xa, y1, ra1)));
+    const sin_cos<T> right = unit(mul(quadrant(D1, B0, xb, y0, rb0), quadrant(D1, B1, xb, y1, rb1)));
+    return mul(left, right);
+}
 /// SR's inside test of pdf() and invert(): the hit is on the light up to the rounding of the hit
 /// itself (tol_x, tol_y, plus the error of wi, ~eps, amplified by 1/cos(theta') = t/h at
 /// glancing directions), so that directions sampled on the boundary count as inside.
@@ -308,13 +333,24 @@ private:
         r01_ = detail::root(D0s + y1 * y1);
         r10_ = detail::root(D1s + y0 * y0);
         r11_ = detail::root(D1s + y1 * y1);
-        // Omega: one merged VOS atan2
-        const detail::sin_cos<T> vos_raw =
+        // Omega: one merged VOS atan2; with the foot over the light, the four quadrants about it
+        // (over_half_angle: VOS cancels near the diagonal it splits along). Their product has
+        // degree 8: only where it stays normal (D0 D1 B0 B1 > 2^-40, in the setup's units).
+        using M = mask_t<T>;
+        detail::sin_cos<T> vos_raw =
             detail::rect_half_angle(x0, x1, y0, y1, h2, r00_, r01_, r10_, r11_, h * lx_ * ly_);
+        const M over_foot = mask_and<M>(mask_and<M>(x0 <= zero, x1 >= zero), mask_and<M>(y0 <= zero, y1 >= zero));
+        M over = M(false);
+        if (any_of<T>(over_foot)) {
+            const T D0 = detail::root(D0s), D1 = detail::root(D1s);
+            const T B0 = detail::root(h2 + y0 * y0), B1 = detail::root(h2 + y1 * y1);
+            over = mask_and<M>(over_foot, (D0 * D1) * (B0 * B1) > lit<T>(0x1p-40));
+            const detail::sin_cos<T> q = detail::over_half_angle(x0, x1, y0, y1, h, D0, D1, B0, B1, r00_, r01_, r10_, r11_);
+            vos_raw = detail::sc_select(over, q, vos_raw);
+        }
         // 1 / Omega (the pdf): for Omega <= pi/2 (|s| <= c) and float lanes, the reciprocal of
         // 2 atan(s / c) by its own polynomial, which need not wait for the angle; else 1 / Omega.
         // Omega itself only where the map or the other case needs it.
-        using M = mask_t<T>;
         const T vs = abs(vos_raw.s), vc = vos_raw.c;
         T inv_omega = lit<T>(0);
         M small = M(false);
@@ -352,11 +388,11 @@ private:
         constexpr long double h_min_v = 8 * detail::sqrt_min_normal<scalar_t<T>>();  // 2^-60 (float), 2^-508 (double)
         const T h_min = lit<T>(h_min_v);
         valid_ = mask_and<M>(valid_, h >= h_min);
-        if (map) map_setup(vos_raw);
+        if (map) map_setup(vos_raw, over);
     }
 
     /// The sampling constants: beta_j, B, e0/2, e1/2, Omega/2 (normalisations sharing two divisions).
-    RECTSAMPLE_INLINE void map_setup(const detail::sin_cos<T>& vos_raw) {
+    RECTSAMPLE_INLINE void map_setup(const detail::sin_cos<T>& vos_raw, const mask_t<T>& over) {
         const T zero = lit<T>(0), one = lit<T>(1);
         const T x0 = x0_, x1 = x1_, y0 = y0_, y1 = y1_, h = h_, h2 = h2_;
         const T D0s = x0 * x0 + h2, D1s = x1 * x1 + h2;
@@ -381,12 +417,13 @@ private:
         const T iA = one / (lx_ * ly_);  // 1 / lx and 1 / ly sharing one division (for uv)
         inv_lx_ = ly_ * iA;
         inv_ly_ = lx_ * iA;
-        // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2)
+        // Omega / 2: merged VOS while below pi/2, else pi - ((pi - B) + e0/2 + e1/2); the
+        // quadrants' product (over the light) at any angle
         const T irv = B0 * B1 * ivB;  // 1 / rhov
         const detail::sin_cos<T> vos{vos_raw.s * irv, vos_raw.c * irv};
         const detail::sin_cos<T> comp =
             detail::sc_add(detail::sc_add(detail::sin_cos<T>{beta_diff_.s, -beta_diff_.c}, half_e0_), half_e1_);
-        half_omega_ = detail::sc_select(vos.c >= zero, vos, detail::sin_cos<T>{comp.s, -comp.c});
+        half_omega_ = detail::sc_select(mask_or<mask_t<T>>(vos.c >= zero, over), vos, detail::sin_cos<T>{comp.s, -comp.c});
     }
 
 public:
@@ -495,7 +532,7 @@ private:
             dist = select<T>(off, dd, dist);
         }
         r.distance = dist * inv_scale_;
-        r.wi = (v_.ux * x + v_.uy * y - v_.f.nf * h_) * inv_d;
+        r.wi = v_.direction(x, y, h_, inv_d);
         r.uv = {vmin(a * inv_lx_, one), vmin(b * inv_ly_, one)};
         r.valid = valid_;
         return detail::sanitize(r);
@@ -652,9 +689,10 @@ private:
         using detail::bcast;
         local_frame<T> f;
         f.x0 = bcast<T>(v.f.x0), f.x1 = bcast<T>(v.f.x1), f.y0 = bcast<T>(v.f.y0), f.y1 = bcast<T>(v.f.y1);
-        f.h = bcast<T>(v.f.h), f.nf = broadcast<T>(v.f.nf), f.valid = mask_t<T>(bool(v.f.valid));
+        f.h = bcast<T>(v.f.h), f.nf = broadcast<T>(v.f.nf), f.nf_lo = broadcast<T>(v.f.nf_lo);
+        f.valid = mask_t<T>(bool(v.f.valid));
         return detail::rect_view<T>(broadcast<T>(v.s), broadcast<T>(v.ux), broadcast<T>(v.uy), broadcast<T>(v.p), f,
-                                    bcast<T>(v.lx), bcast<T>(v.ly));
+                                    bcast<T>(v.lx), bcast<T>(v.ly), broadcast<T>(v.ux_lo), broadcast<T>(v.uy_lo));
     }
     RECTSAMPLE_INLINE mask_t<T> inside(const detail::plane_hit<T>& hit) const {
         return detail::sr_inside(v_, valid_, tol_x_, tol_y_, hit);

@@ -91,7 +91,14 @@ public:
     /// Density of wi w.r.t. solid angle: SR's density times the bilinear density at SR's inverse.
     T pdf(const vec3<T>& wi) const {
         const T p = sr_.pdf(wi);
-        const light_inverse<T> iv = sr_.invert(wi);
+        light_inverse<T> iv = sr_.invert(wi);
+        if constexpr (std::is_same<T, float>::value) {
+            // under a point close above the light (h below 2^-10 of its size) SR's inverse in float
+            // does not fix u to the 1e-4 the bilinear density needs: there the inverse of the same
+            // light in double (a rare, predictable branch; the map itself is SR's in float)
+            const detail::rect_view<T>& v = sr_.view();
+            if (v.f.valid && v.f.h < 0x1p-10f * (v.lx + v.ly)) iv = wide_inverse(wi);
+        }
         const T d = p * density(iv.u);
         return select<T>(valid_ && iv.valid && isfinite(d), d, lit<T>(0));
     }
@@ -105,6 +112,21 @@ public:
     T weight(int i) const { return i == 0 ? w00_ : i == 1 ? w10_ : i == 2 ? w01_ : w11_; }
 
 private:
+    /// SR's inverse of wi computed in double, on the light as the float view holds it (its frame
+    /// with the residuals), as a float inverse.
+    light_inverse<T> wide_inverse(const vec3<T>& wi) const {
+        const detail::rect_view<T>& v = sr_.view();
+        rect<double> l;
+        l.s = widen(v.s);
+        l.ux = widen(v.ux) + widen(v.ux_lo);
+        l.uy = widen(v.uy) + widen(v.uy_lo);
+        l.n = widen(v.f.nf) + widen(v.f.nf_lo);  // p's side: one-sided towards p
+        l.lx = double(v.lx);
+        l.ly = double(v.ly);
+        // (float thresholds: the same regimes; under a point this close above the light, none applies)
+        const light_inverse<double> w = sr_sampler<double>(l, widen(v.p), sr_params::defaults<float>()).invert(widen(wi));
+        return {vec2<T>{static_cast<T>(w.u.x), static_cast<T>(w.u.y)}, w.valid};
+    }
     /// SR's u -> the u of the bilinear warp in front of it (the warp's CDFs).
     light_inverse<T> unwarp(light_inverse<T> r) const {
         const T v = detail::invert_linear(r.u.y, w00_ + w10_, w01_ + w11_);

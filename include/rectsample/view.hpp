@@ -25,6 +25,7 @@ struct local_frame {
     T y0, y1;         ///< vertical extent [-b_p, ly - b_p]
     T h;              ///< height of p above the emitting side (> 0 where valid)
     vec3<T> nf;       ///< light normal on p's side (n, or -n behind a two-sided light)
+    vec3<T> nf_lo{};  ///< its residual (rect::n_lo, on p's side)
     mask_t<T> valid;  ///< p strictly on an emitting side, inputs finite, rectangle non-degenerate
 };
 
@@ -32,9 +33,17 @@ template <class T>
 RECTSAMPLE_INLINE local_frame<T> make_local_frame(const rect<T>& light, const vec3<T>& p) {
     using VT = value_traits<T>;
     using W = wide_t<T>;
-    const vec3<W> d = widen(p) - widen(light.s);
-    const W a = dot(d, widen(light.ux)), b = dot(d, widen(light.uy)), hw = dot(d, widen(light.n));
-    const W lxw = VT::widen(light.lx), lyw = VT::widen(light.ly);
+    const vec3<W> d = widen(p) - widen(light.s);  // exact for float inputs
+    vec3<W> ux = widen(light.ux), uy = widen(light.uy), n = widen(light.n);
+    W lxw = VT::widen(light.lx), lyw = VT::widen(light.ly);
+    if constexpr (!std::is_same<W, T>::value) {  // the frame the light was built with, not its rounding to T
+        ux = ux + widen(light.ux_lo);
+        uy = uy + widen(light.uy_lo);
+        n = n + widen(light.n_lo);
+        lxw = lxw + VT::widen(light.lx_lo);
+        lyw = lyw + VT::widen(light.ly_lo);
+    }
+    const W a = dot(d, ux), b = dot(d, uy), hw = dot(d, n);
     local_frame<T> f;
     f.x0 = VT::narrow(-a);
     f.x1 = VT::narrow(lxw - a);
@@ -45,6 +54,7 @@ RECTSAMPLE_INLINE local_frame<T> make_local_frame(const rect<T>& light, const ve
     const mask_t<T> flip = behind && mask_t<T>(light.two_sided);
     f.h = select<T>(flip, -hs, hs);
     f.nf = select<T>(flip, -light.n, light.n);
+    f.nf_lo = select<T>(flip, -light.n_lo, light.n_lo);
     const T smallest = lit<T>(std::numeric_limits<scalar_t<T>>::min());
     f.valid = f.h > smallest && light.lx > lit<T>(0) && light.ly > lit<T>(0) && isfinite(f.x0) && isfinite(f.x1) &&
               isfinite(f.y0) && isfinite(f.y1) && isfinite(f.h);
@@ -74,14 +84,16 @@ struct rect_view {
     vec3<T> p;          ///< shading point
     local_frame<T> f;   ///< p in the light's frame (foot-relative extents, height, facing normal)
     T lx, ly;
+    vec3<T> ux_lo, uy_lo;  ///< the edges' residuals (rect::ux_lo, uy_lo), for wide_hit
 
     RECTSAMPLE_INLINE rect_view(const rect<T>& light, const vec3<T>& point)
         : s(light.s), ux(light.ux), uy(light.uy), p(point), f(make_local_frame(light, point)), lx(light.lx),
-          ly(light.ly) {}
+          ly(light.ly), ux_lo(light.ux_lo), uy_lo(light.uy_lo) {}
     /// From its fields, already computed (e.g. broadcast from a scalar view into packets).
     RECTSAMPLE_INLINE rect_view(const vec3<T>& s_, const vec3<T>& ux_, const vec3<T>& uy_, const vec3<T>& p_,
-                                const local_frame<T>& f_, const T& lx_, const T& ly_)
-        : s(s_), ux(ux_), uy(uy_), p(p_), f(f_), lx(lx_), ly(ly_) {}
+                                const local_frame<T>& f_, const T& lx_, const T& ly_, const vec3<T>& ux_lo_ = {},
+                                const vec3<T>& uy_lo_ = {})
+        : s(s_), ux(ux_), uy(uy_), p(p_), f(f_), lx(lx_), ly(ly_), ux_lo(ux_lo_), uy_lo(uy_lo_) {}
 
     /// A point on the light, given both by its corner-relative (a, b) and foot-relative (x, y)
     /// coordinates -> world point, unit direction, distance. Computing the direction from
@@ -103,7 +115,15 @@ struct rect_view {
             dist = select<T>(tiny, ds / k, dist);
             inv = select<T>(tiny, k / ds, inv);
         }
-        wi = (ux * x + uy * y - f.nf * f.h) * inv;
+        wi = direction(x, y, f.h, inv);
+    }
+
+    /// The direction of the foot-relative point (x, y, -h) times inv = 1 / its length, in the
+    /// frame held in T (its rounding turns the direction by an eps or two, which the harness's
+    /// resolution of a direction allows for: docs/testing.md).
+    RECTSAMPLE_INLINE vec3<T> direction(const T& x, const T& y, const T& h, const T& inv) const {
+        vec3<T> d = ux * x + uy * y - f.nf * h;
+        return d * inv;
     }
 
     /// The point with rectangle parameters uv: corner-relative (a, b), foot-relative (x, y) (in
@@ -144,14 +164,20 @@ struct rect_view {
     }
 
     /// The ray/plane hit as the exact inverse of the forward geometry wi ~ x ux + y uy - h nf:
-    /// the dual basis of the stored frame (which is orthonormal only to the rounding of T) and
-    /// dot products in the wide type (double for float), so that a grazing float direction
-    /// keeps the precision it has (hit() takes cos from a float dot product). For inverses and
-    /// fallback densities; `inside` is left false (each caller decides, with its tolerance).
+    /// the dual basis of the frame (with its residuals: the light's own) and dot products in the
+    /// wide type (double for float), so that a grazing float direction keeps the precision it
+    /// has. For inverses and fallback densities; `inside` is left false (each caller decides,
+    /// with its tolerance).
     foot_hit<T> wide_hit(const vec3<T>& wi) const {
         using VT = value_traits<T>;
         using W = wide_t<T>;
-        const vec3<W> wx = widen(ux), wy = widen(uy), nw = widen(f.nf), d = widen(wi);
+        vec3<W> wx = widen(ux), wy = widen(uy), nw = widen(f.nf);
+        if constexpr (!std::is_same<W, T>::value) {
+            wx = wx + widen(ux_lo);
+            wy = wy + widen(uy_lo);
+            nw = nw + widen(f.nf_lo);
+        }
+        const vec3<W> d = widen(wi);
         const vec3<W> cx = cross(wy, nw), cy = cross(nw, wx), cz = cross(wx, wy);
         const W det = dot(wx, cx);  // (x, y, -h) / dist = (cx.wi, cy.wi, cz.wi) / det
         const W qx = dot(cx, d), qy = dot(cy, d), qz = -dot(cz, d);
@@ -175,6 +201,17 @@ struct rect_view {
     RECTSAMPLE_INLINE plane_hit<T> hit(const vec3<T>& wi) const {
         plane_hit<T> r;
         r.cos_light = -dot(wi, f.nf);
+        // in T the cosine is off by ~eps absolute (the normal's rounding and the dot product's),
+        // 1e-7 / cos relative in float: below 2^-7 (a rare, predictable branch) it comes from
+        // the wide type and the normal's residual, exact for the direction given
+        if constexpr (!std::is_same<wide_t<T>, T>::value) {
+            const mask_t<T> grazing = abs(r.cos_light) < lit<T>(0x1p-7);
+            if (any_of<T>(grazing)) {
+                const vec3<wide_t<T>> w = widen(wi);
+                const auto cw = -(dot(w, widen(f.nf)) + dot(w, widen(f.nf_lo)));
+                r.cos_light = select<T>(grazing, value_traits<T>::narrow(cw), r.cos_light);
+            }
+        }
         const mask_t<T> front = r.cos_light > lit<T>(0) && f.valid;
         r.t = f.h / select<T>(front, r.cos_light, lit<T>(1));
         const T x = r.t * dot(wi, ux), y = r.t * dot(wi, uy);

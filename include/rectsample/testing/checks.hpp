@@ -1,10 +1,13 @@
 // rectsample/testing/checks.hpp - the property checks every sampler must pass, per stress
 // category: (1) reported pdf == density actually sampled (long-double Jacobian of the map),
-// (2) sample().pdf == pdf(sample().wi), (3) no NaN/Inf/negative pdf, no point off the light,
+// (2) sample().pdf == pdf(sample().wi), and pdf(wi) == the exact density at that very wi, (3) no
+// NaN/Inf/negative pdf, no point off the light,
 // (4) unbiasedness of E[1/pdf] = Omega, of the integral of cos theta' and of the irradiance,
 // within 4 exact standard errors, (6) round trip u -> wi -> u, (7) the pdf integrates to one
 // over the solid angle (independent adaptive quadrature of the pdf formula, in long double
-// with the tested precision's parameters; pdf-by-direction in the tested precision is (2)). The chi-square test (5) is chi2.hpp.
+// with the tested precision's parameters; pdf-by-direction in the tested precision is (2)). The
+// chi-square test (5) is chi2.hpp. Every reference is computed from the inputs the sampler was
+// given (stress_bank.hpp's user_light), not from the frame the tested precision stores.
 #pragma once
 
 #include "../analytic.hpp"
@@ -49,7 +52,11 @@ struct stress_report {
     long long pdf_off_1e2 = 0;       ///< |pdf / density - 1| > 1e-2
     long long pdf_off_2x = 0;        ///< pdf off by more than 2x
     long long pdf_dir_mismatch = 0;  ///< sample().pdf != pdf(sample().wi) beyond rounding
-    long long pdf_dir_off_1e3 = 0;   ///< ... by more than 1e-3 relative (what MIS weights notice)
+    long long pdf_dir_off_1e3 = 0;   ///< ... by more than 1e-3 relative (what MIS weights notice), where wi resolves it (below)
+    /// pdf(sample().wi) against the exact (long-double) density at that very direction: off by more
+    /// than 1e-2, counted where the direction resolves the density (the exact densities at wi and at
+    /// its neighbours 16 eps of T away in each component agree within 1e-2), else `unresolved`
+    long long pdf_wi_tested = 0, pdf_wi_off_1e2 = 0, pdf_wi_unresolved = 0;
     long long map_off_1e3 = 0;       ///< point farther than 1e-3 of the light's size from the long-double map
     long long inverse_tested = 0, inverse_off_1e3 = 0;  ///< |invert(sample(u).wi) - u| > 1e-3 (or invalid)
     /// the same for invert(wi, uv) of the sample, counted only where the exact (long-double)
@@ -101,11 +108,12 @@ ld pdf_at(const R& ref, const vec3<ld>& w) {
 }
 
 template <class R>
-bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b) {
+bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b, vec3<ld>* wi = nullptr) {
     const auto s = sample_at(ref, u1, u2);
     if (!static_cast<bool>(s.valid)) return false;
     ld z;
     light_coords(L, vec_cast<ld>(s.point), a, b, z);
+    if (wi) *wi = vec_cast<ld>(s.wi);
     return std::isfinite(a) && std::isfinite(b);
 }
 
@@ -116,17 +124,23 @@ bool ref_point(const R& ref, ld u1, ld u2, const rect<ld>& L, ld& a, ld& b) {
 /// grazing point); each is taken at three steps and Richardson-extrapolated, and the one whose
 /// extrapolations agree best is returned, their disagreement in `fd_error`. False if not evaluable.
 template <class R>
-bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_p, ld u1, ld u2, ld& density,
+bool reference_density(const R& ref, const rect<ld>& L, const local_frame<ld>& F, ld u1, ld u2, ld& density,
                        ld& a0, ld& b0, ld& fd_error, ld base_step = 1e-5L) {
-    if (!ref_point(ref, u1, u2, L, a0, b0)) return false;
-    const vec3<ld> x0 = L.s + L.ux * a0 + L.uy * b0;
-    const ld d0 = length(x0 - p);
+    // the direction map from the reference's own directions, which samplers compute from
+    // foot-relative coordinates: under a point 1e-12 of the light's size above it, most of the
+    // solid angle lies within a few heights of the foot, where neither the world point nor the
+    // rectangle coordinates (rounded to ~eps_ld of the light's extent) resolve it
+    vec3<ld> w0{};
+    if (!ref_point(ref, u1, u2, L, a0, b0, &w0)) return false;
+    const ld h_p = F.h;
+    const vec3<ld> x0 = L.ux * (a0 + F.x0) + L.uy * (b0 + F.y0) - F.nf * F.h;
+    const ld d0 = length(x0);
     const ld top = 1.0L - 1e-12L;
-    const vec3<ld> w0 = (x0 - p) / d0;
+    w0 = normalize(w0);
     struct pt { ld a, b; vec3<ld> w; };
     auto at = [&](ld v1, ld v2, pt& q) {
-        if (!ref_point(ref, v1, v2, L, q.a, q.b)) return false;
-        q.w = normalize((L.s + L.ux * q.a + L.uy * q.b) - p);
+        if (!ref_point(ref, v1, v2, L, q.a, q.b, &q.w)) return false;
+        q.w = normalize(q.w);
         return true;
     };
     // derivative along coordinate c with step s: central inside, second-order one-sided at the ends
@@ -172,13 +186,14 @@ bool reference_density(const R& ref, const rect<ld>& L, const vec3<ld>& p, ld h_
     return std::isfinite(best_err);
 }
 
-/// The light a sampler of precision T sees, in long double with an exactly orthonormal frame:
-/// the plane is the one through s with the stored normal (what every setup measures heights
-/// against), the edges are the stored ones projected into it. The stored frame is orthonormal
-/// only to T's rounding, which at grazing incidence would otherwise dominate the comparison.
+/// The light the user passed, in long double: make_rect of the very inputs (corner, edges) the
+/// sampler of precision T was given, rounded to T as a renderer sends them. ok false where
+/// long double refuses what T accepted (never met in the bank).
 template <class T>
-rect<ld> reference_light(const rect<T>& light) {
-    return rectsample::detail::orthonormal_light(rect_cast<ld>(light));  // analytic.hpp
+bool reference_light(const typed_configuration<T>& tc, rect<ld>& out) {
+    const rect_result<ld> r = user_light<ld>(tc);
+    out = r.value;
+    return r.ok();
 }
 
 /// Samplers whose density is piecewise (stratified mixtures) may expose where it jumps, as
@@ -215,8 +230,10 @@ struct bias_verdict {
 /// practical n), so a deviation is flagged only if a distribution-free tail bound agrees:
 /// Bernstein's inequality above the mean (X <= bound), and the sub-Gaussian lower tail of
 /// non-negative variables below it, P(mean - E <= -t) <= exp(-n t^2 / (2 E[X^2])) (Maurer 2003).
-/// `rho` allows for the relative rounding of the sampler's precision.
-inline bias_verdict bias_test(ld mean, ld exact, ld second, ld bound, int n, ld rho) {
+/// `rho` allows for the relative rounding of the sampler's precision; `floor` is the relative
+/// error below which no estimate is flagged (for an estimator of zero variance, such as SR's
+/// 1 / pdf = Omega, the test is then |mean / exact - 1| > floor: sound without a variance).
+inline bias_verdict bias_test(ld mean, ld exact, ld second, ld bound, int n, ld rho, ld floor = 0) {
     bias_verdict v;
     const ld var = std::max<ld>(0, second - exact * exact);
     const ld slack = std::abs(exact) * rho;
@@ -228,7 +245,7 @@ inline bias_verdict bias_test(ld mean, ld exact, ld second, ld bound, int n, ld 
     if (dev > 0) expo = n * t * t / (2 * var + 2 * bound * t / 3);
     else expo = n * t * t / (2 * std::max(second, std::numeric_limits<ld>::min()));
     v.tail_p = static_cast<double>(std::exp(-std::min<ld>(expo, 700)));
-    v.flagged = !(std::abs(v.z) <= 4) && v.tail_p < 6.3e-5;
+    v.flagged = !(std::abs(v.z) <= 4) && v.tail_p < 6.3e-5 && !(std::abs(dev) <= floor * std::abs(exact));
     return v;
 }
 
@@ -263,7 +280,7 @@ void check_density(const stress_case<T>& c, const R& ref, ld e1, ld e2, ld pdf, 
     ld best = std::numeric_limits<ld>::infinity(), best_dens = 0;
     auto attempt = [&](ld v1, ld v2, ld step) {
         ld dens = 0, a_in = 0, b_in = 0, fd_err = 0;
-        if (reference_density(ref, c.L, c.p, c.F.h, v1, v2, dens, a_in, b_in, fd_err, step) && fd_err <= 1e-3L) {
+        if (reference_density(ref, c.L, c.F, v1, v2, dens, a_in, b_in, fd_err, step) && fd_err <= 1e-3L) {
             const ld e = rel_err(pdf, dens);
             if (e < best) {
                 best = e;
@@ -289,6 +306,34 @@ void check_density(const stress_case<T>& c, const R& ref, ld e1, ld e2, ld pdf, 
     }
 }
 
+/// Does the direction w (a unit vector computed in T) resolve the density `value` to `tol`? A
+/// unit vector computed in T from a frame held in T (ux x + uy y - n h, normalised) carries an
+/// error of up to ~16 eps: the reference density must be within tol of value 16 eps of T away
+/// along each axis, and the hit of w must lie farther from the light's boundary than such a
+/// perturbation moves it (16 eps t / cos theta': a small light seen at a glancing angle may fit
+/// between the axis neighbours) plus what T resolves of the boundary itself (16 eps of the
+/// foot-relative extents |x0| + |x1| + |y0| + |y1|).
+template <class T, class R>
+bool direction_resolves(const stress_case<T>& c, const R& ref, const vec3<ld>& w, ld value, ld tol) {
+    if (!std::isfinite(value)) return false;
+    for (int k = 0; k < 6; ++k) {
+        vec3<ld> wn = w;
+        ld& comp = k / 2 == 0 ? wn.x : (k / 2 == 1 ? wn.y : wn.z);
+        comp += ((k & 1) ? 16 : -16) * eps<T>();
+        const ld dn = pdf_at(ref, wn);
+        if (!(value > 0 ? rel_err(dn, value) <= tol : dn == 0)) return false;
+    }
+    const rect<ld>& L = c.L;
+    const ld cosl = -dot(w, c.F.nf);
+    if (!(cosl > 16 * eps<T>())) return value == 0 && cosl <= 0;  // behind the plane, or grazing it within rounding
+    const ld t = c.F.h / cosl;
+    const ld move = 16 * eps<T>() * (t / cosl + std::abs(c.F.x0) + std::abs(c.F.x1) + std::abs(c.F.y0) + std::abs(c.F.y1));
+    const ld a = t * dot(w, L.ux) - c.F.x0, b = t * dot(w, L.uy) - c.F.y0;
+    const ld dx = a < 0 ? -a : (a > L.lx ? a - L.lx : 0), dy = b < 0 ? -b : (b > L.ly ? b - L.ly : 0);
+    const ld margin = dx == 0 && dy == 0 ? std::min({a, L.lx - a, b, L.ly - b}) : std::sqrt(dx * dx + dy * dy);
+    return margin > move;
+}
+
 /// The checks of one valid sample ls = s.sample(u) at (a, b, z) in the light's frame: on the
 /// light, its direction and distance, (1) the point vs the exact map and the pdf vs the density,
 /// (2) the pdf by direction, (6) the round trips.
@@ -310,7 +355,9 @@ void check_sample(const stress_case<T>& c, const S& s, const R& ref, const vec2<
         const ld dist = length(dx), wl = length(wi);
         const ld ang_tol = 4 * c.off_tol / dist + 64 * eps<T>();
         const bool unit = std::abs(wl - 1) <= 64 * eps<T>();
-        const bool aligned = unit && length(wi / wl - dx / dist) <= ang_tol;
+        // (a point within rounding of p, e.g. the foot of a point 1e-9 above a float light, has no
+        // direction to compare)
+        const bool aligned = unit && (dist <= 4 * c.off_tol || length(wi / wl - dx / dist) <= ang_tol);
         const bool dist_ok = std::abs(static_cast<ld>(ls.distance) - dist) <= 4 * c.off_tol + 64 * eps<T>() * dist;
         if (!(aligned && dist_ok)) ++rep.geometry_off;
     }
@@ -325,7 +372,18 @@ void check_sample(const stress_case<T>& c, const S& s, const R& ref, const vec2<
     const ld pd = static_cast<ld>(s.pdf(ls.wi));
     const ld dir_err = rel_err(pd, pdf);
     if (!(dir_err <= 64 * eps<T>() * (1 + 1 / cos_l))) ++rep.pdf_dir_mismatch;
-    if (!(dir_err <= 1e-3L)) ++rep.pdf_dir_off_1e3;
+    // (2b) pdf by direction against the exact density at that very direction (what a BSDF-sampled
+    // direction's MIS weight needs), where the direction resolves it
+    const vec3<ld> w = vec_cast<ld>(ls.wi);
+    const ld exact = pdf_at(ref, w);
+    ++rep.pdf_wi_tested;
+
+    // (a forced draw on the border of [0,1)^2 returns a point on the light's edge, a set of measure
+    // zero whose side no direction computed in T decides: not resolved, as in the density check)
+    const bool border_u = u.x == T(0) || u.y == T(0) || u.x == one_minus_epsilon<T>() || u.y == one_minus_epsilon<T>();
+    if (!(rel_err(pd, exact) <= 1e-2L))
+        (!border_u && direction_resolves(c, ref, w, exact, 1e-2L) ? rep.pdf_wi_off_1e2 : rep.pdf_wi_unresolved)++;
+    if (!(dir_err <= 1e-3L) && !border_u && direction_resolves(c, ref, w, pdf, 1e-3L)) ++rep.pdf_dir_off_1e3;
     // (6) round trip
     if constexpr (Adapter::has_inverse) {
         // the larger of the two coordinates' errors in u; invalid counts as off
@@ -352,7 +410,7 @@ void check_sample(const stress_case<T>& c, const S& s, const R& ref, const vec2<
 /// (7) the integral of the pdf over the solid angle, both by adaptive quadrature of the reference.
 template <class T, class R>
 void check_bias_and_integral(const stress_case<T>& c, const R& ref, const ld (&acc)[3], int n_uniform, ld rho,
-                             stress_report& rep) {
+                             ld floor, stress_report& rep) {
     const rect<ld>& L = c.L;
     const local_frame<ld>& F = c.F;
     const vec3<ld>& p = c.p;
@@ -403,7 +461,7 @@ void check_bias_and_integral(const stress_case<T>& c, const R& ref, const ld (&a
             return val * val / q * jac;
         };
         const quadrature_result m2 = integrate_rectangle(integrand, xs, ys, 1e-7L, 0, 1500);
-        const bias_verdict v = bias_test(acc[f] / n_uniform, exact[f], m2.value + m2.error, 2 * sup, n_uniform, rho);
+        const bias_verdict v = bias_test(acc[f] / n_uniform, exact[f], m2.value + m2.error, 2 * sup, n_uniform, rho, floor);
         rep.max_abs_z = std::max(rep.max_abs_z, std::abs(v.z));
         if (v.flagged) (f == 0 ? rep.bias_flags_solid_angle : f == 1 ? rep.bias_flags_cosine : rep.bias_flags_irradiance)++;
     }
@@ -432,14 +490,15 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
     rep.precision = std::numeric_limits<T>::digits <= 24 ? "float" : (std::numeric_limits<T>::digits <= 53 ? "double" : "long double");
     rep.category = to_string(cat);
     pcg32 g(opt.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(cat) + 1, 17);
-    const ld rho = std::numeric_limits<T>::digits <= 24 ? 1e-3L : 1e-9L;  // rounding allowance in the bias check
+    // the bias check: rounding allowance, and the relative error below which nothing is flagged
+    const bool is_float = std::numeric_limits<T>::digits <= 24;
+    const ld rho = is_float ? 1e-5L : 1e-12L, floor = is_float ? 1e-4L : 4e-9L;
     for (int ci = 0; ci < opt.configs; ++ci) {
         const configuration cfg = draw(cat, g, opt.axis_aligned);
         detail::stress_case<T> c;
         c.tc = convert<T>(cfg);
-        if (!c.tc.ok) continue;
+        if (!c.tc.ok || !detail::reference_light(c.tc, c.L)) continue;
         ++rep.configs;
-        c.L = detail::reference_light(c.tc.light);
         c.p = vec_cast<ld>(c.tc.p);
         c.nr = vec_cast<ld>(c.tc.receiver_normal);
         c.F = make_local_frame(c.L, c.p);
@@ -488,17 +547,28 @@ stress_report run_stress(const Adapter& adapter, category cat, const stress_opti
             }
             if (do_bias && !forced) {  // forced border draws are not uniform: not part of the estimate
                 // the integrand at the sampled point projected onto the light, in long double:
-                // rounding of the returned world point is not the sampler's density
-                ld a, b, z;
-                detail::light_coords(L, vec_cast<ld>(ls.point), a, b, z);
-                const vec3<ld> w = normalize((L.ux * (a + c.F.x0) + L.uy * (b + c.F.y0)) - c.F.nf * c.F.h);
-                const ld cl = std::max<ld>(0, -dot(w, c.F.nf)), cr = std::max<ld>(0, dot(w, c.nr));
+                // rounding of the returned world point is not the sampler's density. Where that
+                // rounding exceeds 1e-4 of the height (a float light a hair below p), the point does
+                // not resolve the geometry near the foot: there from the direction and the distance,
+                // as a renderer evaluates it (cos theta' = h / distance)
+                ld cl = 0, cr = 0;
+                if (c.off_tol <= 1e-4L * c.F.h) {
+                    ld a, b, z;
+                    detail::light_coords(L, vec_cast<ld>(ls.point), a, b, z);
+                    const vec3<ld> w = normalize((L.ux * (a + c.F.x0) + L.uy * (b + c.F.y0)) - c.F.nf * c.F.h);
+                    cl = std::max<ld>(0, -dot(w, c.F.nf));
+                    cr = std::max<ld>(0, dot(w, c.nr));
+                } else {
+                    const vec3<ld> w = normalize(vec_cast<ld>(ls.wi));
+                    cl = std::min<ld>(1, c.F.h / static_cast<ld>(ls.distance));
+                    cr = std::max<ld>(0, dot(w, c.nr));
+                }
                 acc[0] += 1 / pdf;
                 acc[1] += cl / pdf;
                 acc[2] += cr / pdf;
             }
         }
-        if (do_bias) detail::check_bias_and_integral(c, ref, acc, n_uniform, rho, rep);
+        if (do_bias) detail::check_bias_and_integral(c, ref, acc, n_uniform, rho, floor, rep);
     }
     return rep;
 }
@@ -538,11 +608,13 @@ inline std::string format_table(const stress_report* reports, std::size_t count)
     row("point vs exact map > 1e-3", [&](const R& r) { return pct(r.map_off_1e3, r.valid_samples); });
     row("pdf(sample) != pdf(direction)", [&](const R& r) { return pct(r.pdf_dir_mismatch, r.valid_samples); });
     row("pdf(sample) vs pdf(direction) > 1e-3", [&](const R& r) { return pct(r.pdf_dir_off_1e3, r.valid_samples); });
+    row("pdf(wi) vs exact density at wi > 1e-2", [&](const R& r) { return pct(r.pdf_wi_off_1e2, r.pdf_wi_tested); });
+    row("... not resolved by the direction", [&](const R& r) { return pct(r.pdf_wi_unresolved, r.pdf_wi_tested); });
     row("inverse round trip > 1e-3", [&](const R& r) { return pct(r.inverse_off_1e3, r.inverse_tested); });
     row("inverse round trip from (wi, uv) > 1e-3", [&](const R& r) { return pct(r.inverse_uv_off_1e3, r.inverse_uv_tested); });
     row("... not resolved by the sample's wi, uv themselves", [&](const R& r) { return pct(r.inverse_uv_unresolvable, r.inverse_uv_tested); });
     row("reference not evaluable", [&](const R& r) { return pct(r.reference_invalid, r.valid_samples); });
-    row("biased (z>4, tail p<6e-5): Omega / cos / E", [](const R& r) {
+    row("biased (z>4, tail p<6e-5, rel. error > floor): Omega / cos / E", [](const R& r) {
         return std::to_string(r.bias_flags_solid_angle) + " / " + std::to_string(r.bias_flags_cosine) + " / " +
                std::to_string(r.bias_flags_irradiance) + " of " + std::to_string(r.bias_configs);
     });
@@ -567,7 +639,9 @@ inline std::string format_json(const stress_report& r) {
       << ",\"negative_pdf\":" << r.negative_pdf << ",\"nan_point\":" << r.nan_point << ",\"off_rect\":" << r.off_rect << ",\"geometry_off\":" << r.geometry_off
       << ",\"invalid_visible\":" << r.invalid_visible << ",\"pdf_off_1e-2\":" << r.pdf_off_1e2
       << ",\"pdf_off_2x\":" << r.pdf_off_2x << ",\"map_off_1e-3\":" << r.map_off_1e3
-      << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"pdf_dir_off_1e-3\":" << r.pdf_dir_off_1e3 << ",\"inverse_tested\":" << r.inverse_tested
+      << ",\"pdf_dir_mismatch\":" << r.pdf_dir_mismatch << ",\"pdf_dir_off_1e-3\":" << r.pdf_dir_off_1e3
+      << ",\"pdf_wi_tested\":" << r.pdf_wi_tested << ",\"pdf_wi_off_1e-2\":" << r.pdf_wi_off_1e2
+      << ",\"pdf_wi_unresolved\":" << r.pdf_wi_unresolved << ",\"inverse_tested\":" << r.inverse_tested
       << ",\"inverse_off_1e-3\":" << r.inverse_off_1e3 << ",\"inverse_uv_tested\":" << r.inverse_uv_tested
       << ",\"inverse_uv_off_1e-3\":" << r.inverse_uv_off_1e3 << ",\"inverse_uv_unresolvable\":" << r.inverse_uv_unresolvable
       << ",\"reference_invalid\":" << r.reference_invalid

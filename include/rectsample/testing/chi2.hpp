@@ -37,8 +37,8 @@ chi2_result run_chi2(const Adapter& adapter, category cat, const chi2_options& o
     for (int ci = 0, drawn = 0; ci < opt.configs && drawn < 50 * opt.configs; ++drawn) {
         const configuration cfg = draw(cat, g);
         const typed_configuration<T> tc = convert<T>(cfg);
-        if (!tc.ok) continue;
-        const rect<ld> L = detail::reference_light(tc.light);
+        rect<ld> L;
+        if (!tc.ok || !detail::reference_light(tc, L)) continue;
         const vec3<ld> p = vec_cast<ld>(tc.p), nr = vec_cast<ld>(tc.receiver_normal);
         const local_frame<ld> F = make_local_frame(L, p);
         if (!F.valid || !(solid_angle(L, p) > 0)) continue;  // nothing to fit

@@ -1,6 +1,9 @@
 // rectsample/testing/stress_bank.hpp - the five categories of configurations every sampler
-// must survive (typical, glancing-outside, glancing-over, tiny, huge), drawn in double; and five
-// more beyond the bank (elongated, near-edge, far, far-grazing, mixed), docs/testing.md.
+// must survive (typical, glancing-outside, glancing-over, tiny, huge), drawn in double; five
+// more beyond the bank (elongated, near-edge, far, far-grazing, mixed), and two where the
+// precision of a renderer's inputs is at stake (over-interior, vast), docs/testing.md. Every
+// configuration reaches a sampler as a user passes it (corner, edges and point rounded to the
+// tested precision), and its references are computed from those same rounded inputs.
 #pragma once
 
 #include "../rect.hpp"
@@ -13,7 +16,9 @@
 
 namespace rectsample::testing {
 
-enum class category { typical, glancing_outside, glancing_over, tiny, huge, elongated, near_edge, far, far_grazing, mixed };
+enum class category {
+    typical, glancing_outside, glancing_over, tiny, huge, elongated, near_edge, far, far_grazing, mixed, over_interior, vast
+};
 
 /// The stress bank (stress-bank.md).
 inline constexpr std::array<category, 5> all_categories{category::typical, category::glancing_outside,
@@ -21,6 +26,9 @@ inline constexpr std::array<category, 5> all_categories{category::typical, categ
 /// Beyond the bank: configurations no target was set on, for probing (docs/testing.md).
 inline constexpr std::array<category, 5> extended_categories{category::elongated, category::near_edge, category::far,
                                                              category::far_grazing, category::mixed};
+/// Where the rounding of the inputs decides (docs/testing.md): a point over the light's interior
+/// at h / size 1e-12..1e-4, and lights 1e3..1e7 times larger than their distance to the point.
+inline constexpr std::array<category, 2> precision_categories{category::over_interior, category::vast};
 
 inline const char* to_string(category c) {
     switch (c) {
@@ -34,17 +42,18 @@ inline const char* to_string(category c) {
         case category::far: return "far";
         case category::far_grazing: return "far-grazing";
         case category::mixed: return "mixed";
+        case category::over_interior: return "over-interior";
+        case category::vast: return "vast";
     }
     return "?";
 }
 
 inline bool parse_category(std::string_view s, category& out) {
-    for (const auto& list : {all_categories, extended_categories})
-        for (category c : list)
-            if (s == to_string(c)) {
-                out = c;
-                return true;
-            }
+    for (int k = 0; k <= static_cast<int>(category::vast); ++k)
+        if (s == to_string(static_cast<category>(k))) {
+            out = static_cast<category>(k);
+            return true;
+        }
     return false;
 }
 
@@ -73,7 +82,7 @@ inline configuration draw(category cat, pcg32& g, bool axis_aligned = false) {
     const vec3<double> t1 = normalize(cross(helper, n)), t2 = cross(n, t1);
     double rot = g.uniform(0.0, 6.283185307179586);
     if (axis_aligned) rot = 0;
-    const vec3<double> e1 = t1 * std::cos(rot) + t2 * std::sin(rot), e2 = cross(n, e1);
+    vec3<double> e1 = t1 * std::cos(rot) + t2 * std::sin(rot), e2 = cross(n, e1);
     double a = 1, b = 1;
     vec3<double> c{0, 0, 0}, p{0, 0, 0};
     auto cube = [&](double lo, double hi) { return vec3<double>{g.uniform(lo, hi), g.uniform(lo, hi), g.uniform(lo, hi)}; };
@@ -156,6 +165,51 @@ inline configuration draw(category cat, pcg32& g, bool axis_aligned = false) {
             p = c + e1 * al + e2 * be + n * (g.next_u32() % 4u ? h : -h);  // a quarter behind
             break;
         }
+        case category::over_interior: {  // foot over the centre, a diagonal, a midline or near a corner; h / size 10^U(-12,-4)
+            a = std::pow(10.0, g.uniform(-1.0, 1.0));
+            b = g.next_u32() & 1u ? a : a * std::pow(10.0, g.uniform(-0.5, 0.5));
+            c = cube(-1, 1);
+            double al = 0, be = 0;  // foot relative to the centre
+            const double t = g.uniform(-0.5, 0.5);
+            switch (g.next_u32() % 5u) {
+                case 0: break;                                            // the centre
+                case 1: al = t * a, be = t * b; break;                    // a diagonal
+                case 2: al = t * a, be = -t * b; break;                   // the other diagonal
+                case 3: (g.next_u32() & 1u ? al : be) = t * (g.next_u32() & 1u ? a : b); break;  // a midline
+                default: {                                                // 10^U(-7,-1) sizes inside a corner
+                    const double sa = g.next_u32() & 1u ? 1 : -1, sb = g.next_u32() & 1u ? 1 : -1;
+                    al = sa * (0.5 - std::pow(10.0, g.uniform(-7.0, -1.0))) * a;
+                    be = sb * (0.5 - std::pow(10.0, g.uniform(-7.0, -1.0))) * b;
+                }
+            }
+            const double h = std::max(a, b) * std::pow(10.0, g.uniform(-12.0, -4.0));
+            if (!axis_aligned && (g.next_u32() & 1u)) {  // half in the plane z = 0: heights every precision holds
+                n = {0, 0, 1};
+                c.z = 0;
+            }
+            const vec3<double> hz = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
+            const vec3<double> f1 = normalize(cross(hz, n)), f2 = cross(n, f1);
+            const vec3<double> g1 = f1 * std::cos(rot) + f2 * std::sin(rot);
+            e1 = g1;
+            e2 = cross(n, g1);
+            p = c + e1 * al + e2 * be + n * h;
+            break;
+        }
+        case category::vast: {  // sides 10^U(3,7) distances; foot inside, near a corner or on its diagonal; a quarter behind
+            const double h = std::pow(10.0, g.uniform(-3.0, 1.0));
+            a = h * std::pow(10.0, g.uniform(3.0, 7.0));
+            b = g.next_u32() & 1u ? a : a * std::pow(10.0, g.uniform(-1.0, 1.0));
+            c = cube(-1, 1);
+            // the foot at (da, db) from a corner, each 10^U(-1, 7) heights, at most half the side;
+            // on the 45-degree line from the corner for a third
+            double da = std::min(0.5 * a, h * std::pow(10.0, g.uniform(-1.0, 7.0)));
+            double db = std::min(0.5 * b, h * std::pow(10.0, g.uniform(-1.0, 7.0)));
+            if (g.next_u32() % 3u == 0) db = da = std::min(da, 0.5 * b);
+            const double al = (g.next_u32() & 1u) ? -0.5 * a + da : 0.5 * a - da;
+            const double be = (g.next_u32() & 1u) ? -0.5 * b + db : 0.5 * b - db;
+            p = c + e1 * al + e2 * be + n * (g.next_u32() % 4u ? h : -h);
+            break;
+        }
     }
     configuration cfg;
     cfg.edge_x = e1 * a;
@@ -166,23 +220,47 @@ inline configuration draw(category cat, pcg32& g, bool axis_aligned = false) {
     return cfg;
 }
 
-/// The configuration in precision T, as a sampler of that precision sees it.
+/// The configuration in precision T, as a renderer passes it: corner, edges and point rounded
+/// to T, and the light make_rect<T> builds from them.
 template <class T>
 struct typed_configuration {
+    vec3<T> corner, edge_x, edge_y;  ///< the inputs, in T
     rect<T> light;
     vec3<T> p, receiver_normal;
     bool ok = false;  ///< the rectangle survived conversion to T
 };
 
+namespace detail {
+/// v, opaque to the optimiser. GCC 12.2's SLP vectoriser (-O2) folds (double)(float)x back to x
+/// where a float rounded from a double is widened again in the same function: the light and
+/// the point would be built from the unrounded double inputs instead of the float ones.
+template <class T> vec3<T> opaque(vec3<T> v) {
+#if defined(__GNUC__) && !defined(__clang__)
+    __asm__("" : "+m"(v));
+#endif
+    return v;
+}
+}  // namespace detail
+
 template <class T>
 typed_configuration<T> convert(const configuration& c) {
     typed_configuration<T> r;
-    const rect_result<T> lr = make_rect<T>(vec_cast<T>(c.corner), vec_cast<T>(c.edge_x), vec_cast<T>(c.edge_y));
+    r.corner = detail::opaque(vec_cast<T>(c.corner));
+    r.edge_x = detail::opaque(vec_cast<T>(c.edge_x));
+    r.edge_y = detail::opaque(vec_cast<T>(c.edge_y));
+    const rect_result<T> lr = make_rect<T>(r.corner, r.edge_x, r.edge_y);
     r.ok = lr.ok();
     r.light = lr.value;
-    r.p = vec_cast<T>(c.p);
-    r.receiver_normal = vec_cast<T>(c.receiver_normal);
+    r.p = detail::opaque(vec_cast<T>(c.p));
+    r.receiver_normal = detail::opaque(vec_cast<T>(c.receiver_normal));
     return r;
+}
+
+/// The light the user passed, in U (long double for references): make_rect<U> of the very
+/// inputs the sampler of precision T was given, not the frame T stores. ok false if U refuses it.
+template <class U, class T>
+rect_result<U> user_light(const typed_configuration<T>& c) {
+    return make_rect<U>(vec_cast<U>(c.corner), vec_cast<U>(c.edge_x), vec_cast<U>(c.edge_y));
 }
 
 }  // namespace rectsample::testing
