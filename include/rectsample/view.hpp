@@ -34,16 +34,28 @@ RECTSAMPLE_INLINE local_frame<T> make_local_frame(const rect<T>& light, const ve
     using VT = value_traits<T>;
     using W = wide_t<T>;
     const vec3<W> d = widen(p) - widen(light.s);  // exact for float inputs
-    vec3<W> ux = widen(light.ux), uy = widen(light.uy), n = widen(light.n);
+    W a = dot(d, widen(light.ux)), b = dot(d, widen(light.uy)), hw = dot(d, widen(light.n));
     W lxw = VT::widen(light.lx), lyw = VT::widen(light.ly);
-    if constexpr (!std::is_same<W, T>::value) {  // the frame the light was built with, not its rounding to T
-        ux = ux + widen(light.ux_lo);
-        uy = uy + widen(light.uy_lo);
-        n = n + widen(light.n_lo);
-        lxw = lxw + VT::widen(light.lx_lo);
-        lyw = lyw + VT::widen(light.ly_lo);
+    if constexpr (!std::is_same<W, T>::value) {
+        // The frame the light was built with, not its rounding to T: the residuals move a, b, h
+        // and the far edges by up to ~eps_T |p - s|, which counts where the height is small
+        // against that distance (every distance from p to the light is at least h; above 2^-6 of
+        // it the residuals change none by more than 4e-6 of itself). There (a rare, predictable
+        // branch for typical scenes) the whole frame is taken with its residuals.
+        const W lim = (abs(d.x) + abs(d.y) + abs(d.z)) * W(scalar_t<W>(0x1p-6));
+        const mask_t<T> low = VT::narrow(abs(hw) - lim) < lit<T>(0);
+        if (any_of<T>(low)) {
+            using WT = value_traits<W>;
+            const auto m = abs(hw) < lim;  // (the same lanes as low, in the wide type)
+            const vec3<W> ux = widen(light.ux) + widen(light.ux_lo), uy = widen(light.uy) + widen(light.uy_lo);
+            const vec3<W> n = widen(light.n) + widen(light.n_lo);
+            a = WT::select(m, dot(d, ux), a);
+            b = WT::select(m, dot(d, uy), b);
+            hw = WT::select(m, dot(d, n), hw);
+            lxw = WT::select(m, lxw + VT::widen(light.lx_lo), lxw);
+            lyw = WT::select(m, lyw + VT::widen(light.ly_lo), lyw);
+        }
     }
-    const W a = dot(d, ux), b = dot(d, uy), hw = dot(d, n);
     local_frame<T> f;
     f.x0 = VT::narrow(-a);
     f.x1 = VT::narrow(lxw - a);
