@@ -473,11 +473,9 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
             REQUIRE(rel(float(lv.pdf[l]), ls.pdf) <= 1e-5);
             REQUIRE(std::abs(lv.wi.x[l] - ls.wi.x) + std::abs(lv.wi.y[l] - ls.wi.y) + std::abs(lv.wi.z[l] - ls.wi.z) <=
                     1e-5f);
-            // pdf by direction: a float direction fixes the hit only to eps / cos theta', so compare
-            // where that is well conditioned
+            // pdf by direction of the same float direction (grazing ones from the wide hit in both)
             const float ps = S.pdf(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]});
-            if (std::abs(dot(ls.wi, sc[l].light.n)) > 1e-2f)
-                REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-4 * std::abs(double(ps)));
+            REQUIRE(std::abs(double(pdv[l]) - double(ps)) <= 1e-5 * std::abs(double(ps)));
             REQUIRE(std::abs(double(pdv_free[l]) - double(pdv[l])) <= 1e-6 * double(pdv[l]));
             // the inverse from the packet's own direction and uv, against the scalar one of the same inputs
             const light_inverse<float> is = S.invert(vec3<float>{lv.wi.x[l], lv.wi.y[l], lv.wi.z[l]},
@@ -491,4 +489,186 @@ TEST_CASE("as-progressive: simd lanes equal the scalar sampler", "[as][simd]") {
         }
     }
     REQUIRE(checked == int(50 * W));
+}
+
+namespace {
+// A light of sides lx x ly and a float point h above it, its foot at rectangle parameters
+// (al, be) (inside the light where both are in (0, 1)). The foot is put at the origin, so that p
+// is small and its rounding moves its height by little: with a random orientation, by ~eps^2
+// times the light's size (the float corner puts the plane ~eps size from the origin); axis-aligned,
+// not at all (any height above float's smallest normal).
+struct close_scene {
+    rect<float> light;
+    vec3<float> p;
+};
+close_scene close_above(std::mt19937_64& g, double lx, double ly, double h, double al, double be, bool aligned = false) {
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (;;) {
+        const vec3<double> a{U(g), U(g), U(g)}, b{U(g), U(g), U(g)};
+        if (!aligned && !(length(a) > 0.1 && length(cross(a, b)) > 0.1)) continue;
+        const vec3<double> n = aligned ? vec3<double>{0, 0, 1} : normalize(cross(a, b));
+        const vec3<double> ex = aligned ? vec3<double>{1, 0, 0} : normalize(a), ey = cross(n, ex);
+        const vec3<double> s = (ex * (al * lx) + ey * (be * ly)) * -1.0;
+        const auto r = make_rect<float>(vec_cast<float>(s), vec_cast<float>(ex * lx), vec_cast<float>(ey * ly));
+        if (!r) continue;
+        const rect<double> L = rect_cast<double>(r.value);
+        const vec3<float> p = vec_cast<float>(L.n * (h + dot(L.s, L.n)));
+        if (make_local_frame(r.value, p).valid) return {r.value, p};
+    }
+}
+
+/// The long-double density at the float direction w (the reference built with float's
+/// thresholds), and whether w resolves it: the density at w with any one component moved by
+/// one ulp agrees within 1e-2 (elsewhere no float pdf by direction can be exact).
+template <class R, class T>
+bool resolved_density(const R& ref, const vec3<T>& w, LD& density) {
+    density = ref.pdf(vec_cast<LD>(w));
+    if (!(density > 0) || !std::isfinite(density)) return false;
+    for (int c = 0; c < 3; ++c)
+        for (const T to : {-std::numeric_limits<T>::infinity(), std::numeric_limits<T>::infinity()}) {
+            vec3<T> v = w;
+            T& x = c == 0 ? v.x : c == 1 ? v.y : v.z;
+            x = std::nextafter(x, to);
+            if (!(std::abs(ref.pdf(vec_cast<LD>(v)) / density - 1) <= 1e-2L)) return false;
+        }
+    return true;
+}
+}  // namespace
+
+TEST_CASE("as: a point far closer to the light than its size gets samples with their exact pdf (float)", "[as][robust]") {
+    // the densities multiply five lengths: with the samples within ~h of the foot of p, in units
+    // of the light's size, (h / size)^5 leaves float's range unless the setup's scale centres
+    // them (as_scale_centre), and a light much narrower than long needs the wide path of as_pdf
+    std::mt19937_64 g(41);
+    std::uniform_real_distribution<double> U(0, 1);
+    {
+        // a light 1e6 wide, the point 1e-6 above its interior: the light covers p's hemisphere
+        const close_scene s = close_above(g, 1e6, 1e6, 1e-6, 0.3, 0.6);
+        REQUIRE(std::abs(double(make_local_frame(s.light, s.p).h) / 1e-6 - 1) <= 0.1);
+        const as_progressive_sampler<float> P(s.light, s.p);
+        const as_sampler<float> A(s.light, s.p, 4, 4);
+        int valid = 0;
+        for (int k = 0; k < 1000; ++k) {
+            const vec2<float> u{float(U(g)), float(U(g))};
+            const light_sample<float> lp = P.sample(u), la = A.sample(u);
+            valid += lp.valid && lp.pdf > 0 && la.valid && la.pdf > 0;
+        }
+        REQUIRE(valid == 1000);
+    }
+    struct shape {
+        double lx, ly;
+    };
+    int checked = 0;
+    for (const shape sh : {shape{1e6, 1e6}, shape{1, 1}, shape{1e-3, 1e-3}, shape{1, 1e-3}, shape{1e3, 1e-3}}) {
+        const double size = std::max(sh.lx, sh.ly);
+        for (const double rh : {1e-6, 1e-9, 1e-10, 1e-11, 1e-12, 3e-13, 1e-15, 1e-20, 1e-30}) {
+            if (rh * size < 1e-36) continue;  // (the float frame needs h above float's smallest normal)
+            for (int c = 0; c < 6; ++c) {
+                // above the light (c < 4), or just outside a corner, 1e-12 of the size off both edges
+                // (c >= 4: there every length the density multiplies is small); below 1e-13 of the
+                // size only an exact frame places p at that height
+                const bool corner = c >= 4;
+                const double al = corner ? -1e-12 * size / sh.lx : 0.05 + 0.9 * U(g);
+                const double be = corner ? -1e-12 * size / sh.ly : 0.05 + 0.9 * U(g);
+                const close_scene s = close_above(g, sh.lx, sh.ly, rh * size, al, be, rh < 1e-13 || c == 0 || corner);
+                const double h = double(make_local_frame(s.light, s.p).h);
+                REQUIRE(std::abs(h / (rh * size) - 1) <= 0.1);
+                // (the float frame's height comes from double: off by ~1e-16 of the light's size)
+                const double tol = 1e-4 + 1e-15 * size / h;
+                const as_progressive_sampler<float> P(s.light, s.p);
+                const as_sampler<float> A(s.light, s.p, 4, 4);
+                const as_progressive_sampler<LD> RP(rect_cast<LD>(s.light), vec_cast<LD>(s.p), as_params::defaults<float>());
+                const as_sampler<LD> RA(rect_cast<LD>(s.light), vec_cast<LD>(s.p), 4, 4, as_params::defaults<float>());
+                REQUIRE(P.valid());
+                REQUIRE(A.valid());
+                for (int k = 0; k < 25; ++k) {
+                    const vec2<float> u{float(U(g)), float(U(g))};
+                    const vec2<LD> ul{LD(u.x), LD(u.y)};
+                    const light_sample<float> lp = P.sample(u), la = A.sample(u);
+                    INFO("light " << sh.lx << " x " << sh.ly << (corner ? ", outside a corner" : "") << ", h " << h / size
+                                  << " of its size, u " << u.x << " " << u.y
+                                  << ": progressive pdf " << lp.pdf << " (reference " << double(RP.sample(ul).pdf)
+                                  << "), stratified " << la.pdf << " (" << double(RA.sample(ul).pdf) << ")");
+                    // (a density beyond float's range is no sample: the stratified one reaches 1e40 there)
+                    const LD top = LD(std::numeric_limits<float>::max());
+                    REQUIRE(bool(lp.valid) == (RP.sample(ul).pdf < top));
+                    REQUIRE(bool(la.valid) == (RA.sample(ul).pdf < top));
+                    if (lp.valid) REQUIRE(rel(LD(lp.pdf), RP.sample(ul).pdf) <= tol);
+                    if (la.valid) REQUIRE(rel(LD(la.pdf), RA.sample(ul).pdf) <= 1e-2);  // (cell widths near the foot)
+                    checked += lp.valid;
+                }
+                // straight down onto the foot: the density's numerator and denominator are ~h^4
+                const vec3<float> down = s.light.n * -1.0f;
+                if (corner) continue;  // (the foot is off the light)
+                const LD ref_down = RP.pdf(vec_cast<LD>(down));
+                INFO("pdf straight down " << P.pdf(down) << ", reference " << double(ref_down));
+                if (ref_down >= LD(std::numeric_limits<float>::min()))
+                    REQUIRE(rel(LD(P.pdf(down)), ref_down) <= tol);
+                else  // (a density below float's range: p above the foot of a uniform dimension)
+                    REQUIRE(P.pdf(down) <= 2 * std::numeric_limits<float>::min());
+            }
+        }
+    }
+    // the long-double closed form is the density of its map there as well (finite differences)
+    const close_scene s = close_above(g, 1e6, 1e6, 1e-6, 0.3, 0.6);
+    const as_progressive_sampler<LD> R(rect_cast<LD>(s.light), vec_cast<LD>(s.p), as_params::defaults<float>());
+    for (const vec2<LD> u : {vec2<LD>{0.3L, 0.6L}, vec2<LD>{0.5L, 0.5L}, vec2<LD>{0.9L, 0.2L}})
+        REQUIRE(rel(R.sample(u).pdf, fd_density(R, u.x, u.y, 1e-9L)) <= 1e-3);
+    REQUIRE(checked > 6000);
+}
+
+TEMPLATE_TEST_CASE("as: pdf by direction is the long-double density at that very direction (grazing included)", "[as][pdf]",
+                   float, double) {
+    // what a renderer's MIS weight needs for a BSDF-sampled direction: the density at the
+    // direction given, not at the point the direction was sampled for; at grazing incidence the
+    // float hit's t = h / cos theta' carries a relative error eps / cos theta' (as_setup::density_hit)
+    using T = TestType;
+    const bool is_float = std::is_same<T, float>::value;
+    std::mt19937_64 g(42);
+    std::uniform_real_distribution<double> U(0, 1);
+    for (const char* cat : {"glancing-over", "glancing-outside", "typical", "huge"}) {
+        long long compared = 0, unresolved = 0, off = 0;
+        double worst_p = 0, worst_s = 0;
+        for (int c = 0; c < 150; ++c) {
+            const auto s = to<T>(draw(cat, g));
+            const as_progressive_sampler<T> P(s.light, s.p);
+            const as_sampler<T> A(s.light, s.p, 4, 4);
+            const rect<LD> L = rect_cast<LD>(s.light);
+            const as_progressive_sampler<LD> RP(L, vec_cast<LD>(s.p), as_params::defaults<T>());
+            const as_sampler<LD> RA(L, vec_cast<LD>(s.p), 4, 4, as_params::defaults<T>());
+            for (int k = 0; k < 24; ++k) {
+                // the samplers' own directions, and directions towards a uniformly chosen point
+                const vec2<T> u{T(U(g)), T(U(g))};
+                const vec3<T> to_point = normalize(s.light.point(vec2<T>{T(U(g)), T(U(g))}) - s.p);
+                for (const vec3<T>& w : {P.sample(u).wi, A.sample(u).wi, to_point}) {
+                    LD dp, da;
+                    const bool rp = resolved_density(RP, w, dp), ra = resolved_density(RA, w, da);
+                    unresolved += !rp;
+                    if (rp) {
+                        const double e = rel(LD(P.pdf(w)), dp);
+                        worst_p = std::max(worst_p, e);
+                        off += !(e <= 1e-2);
+                        ++compared;
+                    }
+                    if (ra) {
+                        const double e = rel(LD(A.pdf(w)), da);
+                        worst_s = std::max(worst_s, e);
+                        off += !(e <= 1e-2);
+                        ++compared;
+                    }
+                }
+            }
+        }
+        INFO(cat << ": " << compared << " densities compared (" << unresolved << " directions not resolving it), worst "
+                 << worst_p << " (progressive), " << worst_s << " (stratified)");
+        REQUIRE(compared > 15000);
+        // the target of issue 19: off by > 1e-2 in at most 0.01% (float), never (double); the
+        // references here are of the stored frame (rect_cast), which a float setup close above
+        // the light replaces by the inputs' own (docs/api.md, "The light")
+        REQUIRE(static_cast<double>(off) <= (is_float ? 1e-4 : 0.0) * static_cast<double>(compared));
+        if (!is_float) {
+            REQUIRE(worst_p <= 1e-9);
+            REQUIRE(worst_s <= 1e-9);
+        }
+    }
 }

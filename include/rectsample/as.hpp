@@ -177,15 +177,44 @@ RECTSAMPLE_INLINE void as_axis_density(const as_axis<T>& A, const T& x, T& num, 
     den = A.beta + A.gamma * (x * x);
 }
 
-/// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division; x, y, t, h in the
-/// setup's scale (times k: the pdf is scale-invariant, the products of five lengths are not).
+/// as_pdf's quotient (fx fy t) / (dx dy h) of factors in T, its products in the wide type
+/// (double for float): a rare path.
+template <class T>
+RECTSAMPLE_INLINE T as_pdf_wide(const T fx, const T fy, const T t, const T dx, const T dy, const T h) {
+    using VT = value_traits<T>;
+    return VT::narrow((VT::widen(fx) * VT::widen(fy) * VT::widen(t)) / (VT::widen(dx) * VT::widen(dy) * VT::widen(h)));
+}
+
+/// Solid-angle pdf f_x(x) f_y(y) t^3 / h (memo eq. 1), one division; x, y, t, h in the setup's
+/// scale (times k: the pdf is scale-invariant, the products of five lengths are not). In that
+/// scale the lengths lie within [2^-20, 2^21] where p is no closer to the plane than
+/// min_spread times the frame's largest extent (as_scale_centre), so that numerator and
+/// denominator stay normal; the lanes `low` where they may not (as_setup::low_range: p closer
+/// still to the plane outside the light, near a corner; a light much narrower than long) take
+/// as_pdf_wide.
 template <class T>
 RECTSAMPLE_INLINE T as_pdf(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
-                              const T& h) {
+                              const T& h, const mask_t<T>& low) {
     T nx, dx, ny, dy;
     as_axis_density(X, x, nx, dx);
     as_axis_density(Y, y, ny, dy);
-    return (t * nx) * (t * ny) * t / (dx * dy * h);
+    const T fx = t * nx, fy = t * ny;
+    const T pdf = fx * fy * t / (dx * dy * h);
+    if constexpr (!std::is_same<wide_t<T>, T>::value)
+        if (any_of<T>(low)) return select<T>(low, as_pdf_wide(fx, fy, t, dx, dy, h), pdf);
+    return pdf;
+}
+/// as_pdf in T alone, and `low`: its numerator or denominator below T's normal range (a NaN
+/// compares false: invalid lanes are not low).
+template <class T>
+RECTSAMPLE_INLINE T as_pdf_narrow(const as_axis<T>& X, const as_axis<T>& Y, const T& x, const T& y, const T& t,
+                                     const T& h, mask_t<T>& low) {
+    T nx, dx, ny, dy;
+    as_axis_density(X, x, nx, dx);
+    as_axis_density(Y, y, ny, dy);
+    const T num = (t * nx) * (t * ny) * t, den = dx * dy * h;
+    low = vmin(num, den) < lit<T>(std::numeric_limits<scalar_t<T>>::min());
+    return num / den;
 }
 
 /// The cdf: u of foot-relative x, a = x - x0 (the inverse of as_axis_map).
@@ -236,6 +265,20 @@ void as_axis_march(const as_axis<T>& A, int n, T* xs, T* as) {
     }
 }
 
+/// The factor on 1 / (largest extent) in as_setup::k. The densities multiply five lengths, which
+/// in the equiangular regime range from min_spread (2^-40 float, 2^-100 double) times the
+/// largest extent to the largest extent itself (the samples of a point close above the light
+/// gather within its height of the foot): scaled by 2^20 (float) / 2^50 (double) that range is
+/// centred on 1 and its fifth powers stay normal (in float (2^-20)^5 = 2^-100 to 2^112 with the
+/// angles; with the factor 1 they would underflow to 0 / 0 for a point below ~1e-9 of the
+/// light's size above it). Long double's range needs none.
+template <class S>
+constexpr S as_scale_centre() {
+    if (std::numeric_limits<S>::max_exponent <= 128) return S(1048576.0);  // 2^20
+    if (std::numeric_limits<S>::max_exponent <= 1024) return S(1125899906842624.0);  // 2^50
+    return S(1);
+}
+
 /// The shared per-shading-point setup of both AS samplers.
 template <class T>
 struct as_setup {
@@ -243,7 +286,7 @@ struct as_setup {
     as_axis<T> ax, ay;
     T h_safe;  ///< h where valid, 1 elsewhere (no division by zero)
     T inv_h;   ///< 1 / h_safe
-    T k;       ///< power of two near 1 / (largest extent of the frame): the densities' scale
+    T k;       ///< power of two near as_scale_centre / (largest extent of the frame): the densities' scale
     T h_k;     ///< h_safe * k
 
     /// The setup; with full = false, only what the density reads (pdf by direction: no 1 / area,
@@ -289,7 +332,7 @@ struct as_setup {
         // farthest distances from the foot along each axis: max(|x0|, |x1|) = max(-x0, x1) (x0 < x1)
         const T xf = vmax(-v.f.x0, v.f.x1), yf = vmax(-v.f.y0, v.f.y1);
         // (exact: a power of two; from the frame, finite where valid)
-        k = inverse_power_of_two(vmax(vmax(xf, yf), h));
+        k = inverse_power_of_two(vmax(vmax(xf, yf), h)) * lit<T>(as_scale_centre<scalar_t<T>>());
         // the regime tests' nearest distances: for the pdf alone xn, yn above (maxss); in the
         // sampler the same values as compares the predictor speculates past, which shortens
         // the map's chain
@@ -321,18 +364,51 @@ struct as_setup {
         atan2_pair(dy * ly, dy * dy + y0 * y1, -y0, dy, ty, fy);
     }
 
-    /// Foot-relative coordinates of where wi meets the light's plane (computed from the
-    /// direction, not as a + x0, to keep precision near the foot); up to as_hit's tolerance
-    /// beyond the edges.
-    RECTSAMPLE_INLINE void hit_foot(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
-        x = hit.t * dot(wi, v.ux);
-        y = hit.t * dot(wi, v.uy);
+    /// Where wi meets the light's plane, as the densities read it: foot-relative (x, y) (from
+    /// the direction, not as a + x0, to keep precision near the foot; up to as_hit's tolerance
+    /// beyond the edges), corner-relative (a, b) clamped onto the light, the distance t, and
+    /// whether wi hits the light.
+    struct density_point {
+        T x, y, a, b, t;
+        mask_t<T> in;
+    };
+    /// A float direction fixes cos theta' = -wi.nf only to ~eps absolute, so the float hit's
+    /// t = h / cos theta' and x, y = t wi.ux, t wi.uy carry relative errors ~eps / cos theta',
+    /// which the densities (t^3, and D / (D^2 + x^2) near the foot) carry on (~1e6x for a point
+    /// 1e-6 above a unit light). Below cos theta' = as_hit_grazing (one compare; a rare branch
+    /// for most configurations) the point comes from as_wide_foot: the same plane hit in the
+    /// wide type, i.e. the density at the float direction given, to float's rounding of it.
+    RECTSAMPLE_INLINE density_point density_hit(const vec3<T>& wi) const {
+        const plane_hit<T> h = as_hit(v, wi);
+        density_point r{h.t * dot(wi, v.ux), h.t * dot(wi, v.uy), h.a, h.b, h.t, h.inside};
+        if constexpr (!std::is_same<wide_t<T>, T>::value) {
+            using M = mask_t<T>;
+            const M m = mask_and<M>(h.inside, h.cos_light < lit<T>(as_hit_grazing));
+            if (any_of<T>(m)) {
+                const wide_foot<T> w = as_wide_foot(wi, v.f.nf, v.ux, v.uy, v.f.h, v.f.x0, v.f.y0);
+                r.x = select<T>(m, w.x, r.x);
+                r.y = select<T>(m, w.y, r.y);
+                r.a = select<T>(m, clamp(w.a, lit<T>(0), ax.len), r.a);
+                r.b = select<T>(m, clamp(w.b, lit<T>(0), ay.len), r.b);
+                r.t = select<T>(m, w.t, r.t);
+                // a direction this close to the plane that the wide hit finds parallel or behind misses
+                r.in = mask_and<M>(r.in, mask_or<M>(!m, w.c > lit<T>(0)));
+            }
+        }
+        return r;
     }
-    /// The same, clamped onto the light (for locating a cell).
-    RECTSAMPLE_INLINE void hit_xy(const plane_hit<T>& hit, const vec3<T>& wi, T& x, T& y) const {
-        hit_foot(hit, wi, x, y);
-        x = clamp(x, ax.x0, ax.x1);
-        y = clamp(y, ay.x0, ay.x1);
+
+    /// as_pdf's numerator or denominator may leave T's normal range somewhere on the light: their
+    /// bounds over it (t >= h, |x|, |y| >= 0) are below it. False for double, whose range holds
+    /// them (a NaN compares false: invalid lanes are not low).
+    RECTSAMPLE_INLINE mask_t<T> low_range() const {
+        if constexpr (!std::is_same<wide_t<T>, T>::value) {
+            // (the products in as_pdf's order: rounding is monotonic, the bounds stay below)
+            return vmin(h_k * ax.alpha * (h_k * ay.alpha) * h_k, ax.beta * ay.beta * h_k) <
+                   lit<T>(std::numeric_limits<scalar_t<T>>::min());
+        } else {
+            return mask_t<T>(false);
+        }
     }
 
     /// A point for the inverses, clamped onto the light: foot-relative (x, y), corner-relative
@@ -371,20 +447,23 @@ class as_progressive_sampler : public sampler_shape<T> {
 public:
     RECTSAMPLE_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p,
                                                 const as_params& prm = as_params::defaults<scalar_t<T>>())
-        : s_(light, p, prm) {}
+        : s_(light, p, prm), low_(s_.low_range()) {}
 
     mask_t<T> valid() const { return s_.v.f.valid; }
     /// The light seen from p (the frame all samplers share).
     const detail::rect_view<T>& view() const { return s_.v; }
 
     /// Memo eq. 1: pdf = f_x(x) f_y(y) d^2 / cos theta' = f_x f_y d^3 / h [1/sr], exact for each regime.
-    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u) const {
+    RECTSAMPLE_INLINE light_sample<T> sample(const vec2<T>& u_in) const {
+        // u outside [0, 1)^2 clamped onto it, NaN as 0 (docs/api.md)
+        const T zero = lit<T>(0), top = lit<T>(one_minus_epsilon<T>());
+        const vec2<T> u{clamp(u_in.x, zero, top), clamp(u_in.y, zero, top)};
         T x, a, y, b;
         detail::as_map2(s_.ax, s_.ay, u, x, a, y, b);
         light_sample<T> r;
         s_.v.geometry(a, b, x, y, r.point, r.wi, r.distance);
         const T k = s_.k;
-        r.pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, r.distance * k, s_.h_k);
+        r.pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, r.distance * k, s_.h_k, low_);
         r.uv = {a * s_.ax.inv_len, b * s_.ay.inv_len};
         r.valid = s_.v.f.valid;
         return detail::sanitize(r);
@@ -401,16 +480,24 @@ public:
 
     /// Density of wi with respect to solid angle (memo eq. 1 at the hit point); 0 off the light.
     RECTSAMPLE_INLINE T pdf(const vec3<T>& wi) const {
+        using M = mask_t<T>;
         const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
         // the hit's foot-relative coordinates, not clamped: the density is smooth across the
         // tolerance as_hit allows beyond the edges, and off the light the result is 0 anyway
         const T k = s_.k;
-        T x, y;
-        s_.hit_foot(h, wi, x, y);
-        const T pdf = detail::as_pdf(s_.ax, s_.ay, x * k, y * k, h.t * k, s_.h_k);
+        M low;
+        const T pdf = detail::as_pdf_narrow(s_.ax, s_.ay, h.t * dot(wi, s_.v.ux) * k, h.t * dot(wi, s_.v.uy) * k, h.t * k,
+                                            s_.h_k, low);
         // every factor is >= 0 on the light: pdf is >= 0, inf or NaN (a NaN compares false)
-        const mask_t<T> ok = mask_and<mask_t<T>>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
-        return select<T>(ok, pdf, lit<T>(0));
+        const M ok = mask_and<M>(h.inside, pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
+        const T r = select<T>(ok, pdf, lit<T>(0));
+        if constexpr (!std::is_same<wide_t<T>, T>::value) {
+            // one rare path for grazing directions (their hit in the wide type, as in
+            // as_setup::density_hit) and for products out of T's normal range (as in as_pdf)
+            const M m = mask_and<M>(h.inside, mask_or<M>(h.cos_light < lit<T>(detail::as_hit_grazing), low));
+            if (any_of<T>(m)) return wide_pdf(s_.ax, s_.ay, k, s_.h_k, wi, s_.v.f.nf, s_.v.ux, s_.v.uy, s_.v.f.h, m, r);
+        }
+        return r;
     }
 
     /// The u with sample(u).wi == wi: u = (angle from the x0 end) / Theta, per dimension.
@@ -424,8 +511,21 @@ public:
     mask_t<T> uniform_y() const { return s_.ay.uniform; }
 
 private:
+    /// pdf(wi)'s rare path: in the lanes m (hits on the light), the density at the hit in the
+    /// wide type (as_wide_foot), its products too (as_pdf_wide); 0 where that hit finds wi parallel
+    /// to the plane or behind it; r elsewhere. Out of line, at the end of pdf(wi), its inputs by
+    /// value: the common path keeps its registers.
+    static RECTSAMPLE_COLD T wide_pdf(const detail::as_axis<T> ax, const detail::as_axis<T> ay, const T k, const T h_k,
+                                         const vec3<T>& wi, const vec3<T> nf, const vec3<T> ux, const vec3<T> uy, const T h,
+                                         const mask_t<T> m, const T r) {
+        const detail::wide_foot<T> w = detail::as_wide_foot(wi, nf, ux, uy, h, lit<T>(0), lit<T>(0));
+        const T pdf = detail::as_pdf(ax, ay, w.x * k, w.y * k, w.t * k, h_k, mask_t<T>(true));
+        const mask_t<T> ok = mask_and<mask_t<T>>(w.c > lit<T>(0), pdf < lit<T>(std::numeric_limits<scalar_t<T>>::infinity()));
+        return select<T>(m, select<T>(ok, pdf, lit<T>(0)), r);
+    }
+    /// The pdf-only setup (pdf(light, p, wi)): pdf(wi) tests its own products.
     RECTSAMPLE_INLINE as_progressive_sampler(const rect<T>& light, const vec3<T>& p, const as_params& prm, bool full)
-        : s_(light, p, prm, full) {}
+        : s_(light, p, prm, full), low_(false) {}
 
     light_inverse<T> invert_at(const typename detail::as_setup<T>::inverse_point& q) const {
         const T top = lit<T>(one_minus_epsilon<T>());
@@ -438,6 +538,7 @@ private:
     }
 
     detail::as_setup<T> s_;
+    mask_t<T> low_;  ///< as_setup::low_range: sample() evaluates these lanes' density in the wide type
 };
 
 /// AS, stratified form (memo sec. 3.2, Algorithm 1): nx x ny equiangular cells, one jitter,
@@ -515,13 +616,13 @@ public:
 
     /// Density of wi w.r.t. solid angle: the mixture density of the cell wi hits (for MIS).
     T pdf(const vec3<T>& wi) const {
-        const detail::plane_hit<T> h = detail::as_hit(s_.v, wi);
-        T x, y, a, b, i, j;
+        const auto q = s_.density_hit(wi);
+        T i, j;
         cell cx, cy;
-        locate(h, wi, x, y, a, b, i, j, cx, cy);
-        const T t = h.t;  // (t^2 / (Lx Ly N)) (t / h): dimensionless factors, in range for any scale
+        locate(clamp(q.x, s_.ax.x0, s_.ax.x1), clamp(q.y, s_.ay.x0, s_.ay.x1), q.a, q.b, i, j, cx, cy);
+        const T t = q.t;  // (t^2 / (Lx Ly N)) (t / h): dimensionless factors, in range for any scale
         const T pdf = t * t / ((cx.w * ntx_) * (cy.w * nty_)) * (t * s_.inv_h);
-        return select<T>(h.inside && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
+        return select<T>(q.in && valid() && isfinite(pdf) && pdf > lit<T>(0), pdf, lit<T>(0));
     }
 
     /// The u with sample(u).wi == wi (inverse of the u-form: cell index + position in the cell).
@@ -590,14 +691,6 @@ private:
         return detail::sanitize(r);
     }
 
-    /// Hit point of wi, its cell and the cell's edges.
-    void locate(const detail::plane_hit<T>& h, const vec3<T>& wi, T& x, T& y, T& a, T& b, T& i, T& j, cell& cx,
-                cell& cy) const {
-        s_.hit_xy(h, wi, x, y);
-        a = clamp(h.a, lit<T>(0), s_.ax.len);
-        b = clamp(h.b, lit<T>(0), s_.ay.len);
-        locate(x, y, a, b, i, j, cx, cy);
-    }
     /// The cell of the point (x, y) foot-relative, (a, b) corner-relative, and the cell's edges.
     void locate(const T& x, const T& y, const T& a, const T& b, T& i, T& j, cell& cx, cell& cy) const {
         T fx, fy;
