@@ -31,6 +31,20 @@ LD omega_error(const vec3<T>& corner, const vec3<T>& ex, const vec3<T>& ey, cons
     const LD got_pdf = 1 / static_cast<LD>(sr_sampler<T>(light, p).sample(vec2<T>{T(0.3), T(0.7)}).pdf);
     return std::max(std::abs(got / exact - 1), std::abs(got_pdf / exact - 1));
 }
+/// A uniformly random unit normal n and an orthonormal pair (e1, e2) in its plane.
+struct frame {
+    vec3<double> n, e1, e2;
+};
+frame random_frame(std::mt19937_64& g) {
+    std::uniform_real_distribution<double> U(0, 1);
+    const double z = 2 * U(g) - 1, ph = 6.283185307179586 * U(g), r = std::sqrt(1 - z * z);
+    frame f;
+    f.n = {r * std::cos(ph), r * std::sin(ph), z};
+    const vec3<double> t = std::abs(f.n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
+    f.e1 = normalize(cross(t, f.n));
+    f.e2 = cross(f.n, f.e1);
+    return f;
+}
 }  // namespace
 
 // Issue: SR's merged Van Oosterom-Strackee denominators split the light along its diagonal and
@@ -60,10 +74,8 @@ TEST_CASE("sr: Omega for a foot on the light's diagonal at small heights (float 
     std::uniform_real_distribution<double> U(0, 1);
     LD worst = 0;
     for (int i = 0; i < 2000; ++i) {
-        const double z = 2 * U(g) - 1, ph = 6.283185307179586 * U(g), r = std::sqrt(1 - z * z);
-        const vec3<double> n{r * std::cos(ph), r * std::sin(ph), z};
-        const vec3<double> t = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
-        const vec3<double> e1 = normalize(cross(t, n)), e2 = cross(n, e1);
+        const frame rf = random_frame(g);
+        const vec3<double> &n = rf.n, &e1 = rf.e1, &e2 = rf.e2;
         const double a = 0.5 + U(g), b = i % 2 ? a : 0.5 + U(g), s = U(g) - 0.5, h = std::pow(10.0, -7 + 5 * U(g));
         const vec3<double> c{U(g) - 0.5, U(g) - 0.5, U(g) - 0.5};
         const vec3<double> foot = c + e1 * (s * a) + e2 * ((i % 4 < 2 ? s : -s) * b);
@@ -86,10 +98,8 @@ TEST_CASE("float light: heights and foot coordinates are those of the inputs, no
     LD worst_h = 0, worst_x = 0;
     int cases = 0;
     for (int i = 0; i < 5000; ++i) {
-        const double z = 2 * U(g) - 1, ph = 6.283185307179586 * U(g), r = std::sqrt(1 - z * z);
-        const vec3<double> n{r * std::cos(ph), r * std::sin(ph), z};
-        const vec3<double> t = std::abs(n.x) < 0.9 ? vec3<double>{1, 0, 0} : vec3<double>{0, 1, 0};
-        const vec3<double> e1 = normalize(cross(t, n)), e2 = cross(n, e1);
+        const frame rf = random_frame(g);
+        const vec3<double> &n = rf.n, &e1 = rf.e1, &e2 = rf.e2;
         const vec3<float> cf = vec_cast<float>(vec3<double>{U(g) - 0.5, U(g) - 0.5, U(g) - 0.5} * 4.0);
         const vec3<float> ex = vec_cast<float>(e1 * (0.5 + U(g))), ey = vec_cast<float>(e2 * (0.5 + U(g)));
         const vec3<float> pf = vec_cast<float>(vec_cast<double>(cf) + e1 * (3 * U(g) - 1) + e2 * (3 * U(g) - 1) + n * std::pow(10.0, -6 + 4 * U(g)));
